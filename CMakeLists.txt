@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+
+project(
+  quadctl
+  VERSION 0.1.0
+  DESCRIPTION "Header-only quadrotor backstepping control with the state transformation technique"
+  HOMEPAGE_URL "https://example.invalid/quadctl"
+  LANGUAGES CXX)
+
+# Options default to "this is the top-level project", so add_subdirectory/FetchContent users
+# get only the library.
+set(QUADCTL_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(QUADCTL_BUILD_TESTS "Build the quadctl tests" ${QUADCTL_IS_TOP_LEVEL})
+option(QUADCTL_BUILD_EXAMPLES "Build the quadctl examples" ${QUADCTL_IS_TOP_LEVEL})
+option(QUADCTL_BUILD_BENCHMARKS "Build the quadctl benchmarks (needs Google Benchmark)" ${QUADCTL_IS_TOP_LEVEL})
+option(QUADCTL_INSTALL "Generate the quadctl install target" ${QUADCTL_IS_TOP_LEVEL})
+option(QUADCTL_STRICT_WARNINGS "Treat warnings as errors in tests and examples" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(QuadctlDependencies)
+
+add_library(quadctl INTERFACE)
+add_library(quadctl::quadctl ALIAS quadctl)
+target_compile_features(quadctl INTERFACE cxx_std_17)
+target_include_directories(
+  quadctl INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(quadctl INTERFACE Eigen3::Eigen)
+
+if(QUADCTL_BUILD_TESTS OR QUADCTL_BUILD_EXAMPLES OR QUADCTL_BUILD_BENCHMARKS)
+  include(QuadctlWarnings)
+endif()
+
+if(QUADCTL_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(QUADCTL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(QUADCTL_BUILD_BENCHMARKS)
+  add_subdirectory(tests/benchmarks)
+endif()
+
+if(QUADCTL_INSTALL)
+  include(QuadctlInstall)
+endif()

@@ -1,0 +1,1 @@
+# Examples: closed-loop runs linking the headers.

@@ -1,0 +1,79 @@
+/// @file
+/// Attitude backstepping, eqs. (26)–(34): desired Euler-angle accelerations, then body
+/// torques by one of two exact mappings.
+///
+/// Frame and convention block: ZYX Euler angles (φ, θ, ψ); body rates ω in B; torques
+/// (u2, u3, u4) about body x, y, z [N m]. The yaw error is wrapped to (−π, π] so that
+/// any yaw reference works.
+#pragma once
+
+#include "quadctl/control/backstepping_step.hpp"
+#include "quadctl/control/controller_config.hpp"
+#include "quadctl/model/paper_model.hpp"
+#include "quadctl/model/rotation.hpp"
+
+namespace quadctl {
+
+/// Errors and commanded Euler-angle accelerations of the attitude loop.
+template <class Scalar>
+struct AttitudeTerms {
+  Vector3<Scalar> outer_error;  ///< (e7, e9, e11) [rad]
+  Vector3<Scalar> inner_error;  ///< (e8, e10, e12) [rad/s]
+  Vector3<Scalar> euler_accel;  ///< Θ̈_des [rad/s²]
+};
+
+/// Backstepping on each Euler angle.
+/// Roll: e7 = φ − φ_d (27), x̄8 = −k7 e7 + φ̇_d (28), e8 = φ̇ − x̄8 (29),
+/// φ̈_des = −k8 e8 + x̄8' − e7 so that u2 = I_xx(φ̈_des − f1) is eq. (30).
+/// Pitch (k9, k10) gives eq. (31) with (33); yaw (k11, k12) gives eq. (32) with (34).
+/// @note See Eqs. (26)–(34).
+template <class Scalar>
+AttitudeTerms<Scalar> attitude_backstepping(const BacksteppingGains<Scalar>& g,
+                                            const Vector3<Scalar>& euler,
+                                            const Vector3<Scalar>& euler_rate,
+                                            const Vector3<Scalar>& ref,
+                                            const Vector3<Scalar>& ref_rate,
+                                            const Vector3<Scalar>& ref_accel) noexcept {
+  Vector3<Scalar> e = euler - ref;
+  e.z() = wrap_angle(e.z());
+  const Vector3<Scalar> de = euler_rate - ref_rate;
+  const BacksteppingTerms<Scalar> roll =
+      backstepping_step(g.k7, g.k8, e.x(), de.x(), ref_accel.x());
+  const BacksteppingTerms<Scalar> pitch =
+      backstepping_step(g.k9, g.k10, e.y(), de.y(), ref_accel.y());
+  const BacksteppingTerms<Scalar> yaw =
+      backstepping_step(g.k11, g.k12, e.z(), de.z(), ref_accel.z());
+  return {Vector3<Scalar>(roll.outer_error, pitch.outer_error, yaw.outer_error),
+          Vector3<Scalar>(roll.inner_error, pitch.inner_error, yaw.inner_error),
+          Vector3<Scalar>(roll.command, pitch.command, yaw.command)};
+}
+
+/// Torques for the paper's model: u = diag(I)(Θ̈_des − f), f from eq. (3).
+/// @note See Eqs. (30)–(32).
+template <class Scalar>
+Vector3<Scalar> torques_for_paper_model(const QuadrotorParameters<Scalar>& p,
+                                        const Vector3<Scalar>& euler_rate, Scalar omega_r,
+                                        const Vector3<Scalar>& euler_accel) noexcept {
+  const Vector3<Scalar> f = paper_model_drift(p, euler_rate, omega_r);
+  return Vector3<Scalar>(p.inertia_xx, p.inertia_yy, p.inertia_zz).cwiseProduct(euler_accel - f);
+}
+
+/// Torques for the Newton-Euler rigid body: ω = W Θ̇, ω̇_des = W Θ̈_des + Ẇ Θ̇,
+/// τ = I ω̇_des + ω × (I ω + J Ωr e_z). Inverts eq. (2) exactly, so that the Euler angles
+/// of the rigid body follow Θ̈_des.
+template <class Scalar>
+Vector3<Scalar> torques_for_rigid_body(const QuadrotorParameters<Scalar>& p,
+                                       const EulerTrig<Scalar>& trig,
+                                       const Vector3<Scalar>& euler_rate, Scalar omega_r,
+                                       const Vector3<Scalar>& euler_accel) noexcept {
+  const Matrix3<Scalar> w = body_rate_matrix(trig);
+  const Vector3<Scalar> omega = w * euler_rate;
+  const Vector3<Scalar> omega_dot =
+      w * euler_accel + body_rate_matrix_derivative(trig, euler_rate) * euler_rate;
+  const Vector3<Scalar> inertia(p.inertia_xx, p.inertia_yy, p.inertia_zz);
+  Vector3<Scalar> momentum = inertia.cwiseProduct(omega);
+  momentum.z() += p.rotor_inertia * omega_r;
+  return Vector3<Scalar>(inertia.cwiseProduct(omega_dot) + omega.cross(momentum));
+}
+
+}  // namespace quadctl

@@ -1,0 +1,264 @@
+/// @file
+/// The composed controller: altitude, position and attitude loops, the reference-angle
+/// derivatives, the guards and the rotor map, in one noexcept step.
+///
+/// Frame and convention block
+/// - Input: the paper's state form (PaperState: world position/velocity, ZYX Euler angles
+///   and their rates; z up) and a TrajectorySample. A rigid-body state is converted first
+///   (to_paper_state).
+/// - Output: (u1, u2, u3, u4) [N, N m] as the rotors will really give them, rotor speeds
+///   [rad/s], and diagnostics. Every output is finite, always.
+/// - Order of one step: altitude (eqs. (7)–(11), (14)) → yaw (eqs. (32), (34)) → position
+///   and reference roll/pitch (eqs. (15)–(25), or SAA) → roll/pitch (eqs. (27)–(31), (33))
+///   → torque mapping → rotor map.
+#pragma once
+
+#include "quadctl/control/attitude_backstepping.hpp"
+#include "quadctl/control/command_filter.hpp"
+#include "quadctl/control/controller_config.hpp"
+#include "quadctl/control/position_laws.hpp"
+#include "quadctl/control/reference_attitude.hpp"
+#include "quadctl/core/status.hpp"
+#include "quadctl/model/paper_model.hpp"
+#include "quadctl/model/paper_state.hpp"
+#include "quadctl/model/rotor_map.hpp"
+#include "quadctl/trajectory/trajectory_sample.hpp"
+
+#include <algorithm>
+
+namespace quadctl {
+
+/// Everything one control step produces.
+template <class Scalar>
+struct ControlOutput {
+  /// (u1, u2, u3, u4) that the commanded rotor speeds give [N, N m].
+  Vector4<Scalar> input = Vector4<Scalar>::Zero();
+  /// (u1..u4) the laws asked for, before rotor saturation.
+  Vector4<Scalar> requested_input = Vector4<Scalar>::Zero();
+  /// Rotor speeds to command [rad/s], within the rotor limits.
+  Vector4<Scalar> rotor_speed = Vector4<Scalar>::Zero();
+  /// Ωr of those rotor speeds [rad/s].
+  Scalar omega_r = Scalar(0);
+  /// Reference Euler angles (φ_d, θ_d, ψ_d) used by the attitude loop [rad].
+  Vector3<Scalar> reference_euler = Vector3<Scalar>::Zero();
+  /// Their first derivatives [rad/s].
+  Vector3<Scalar> reference_euler_rate = Vector3<Scalar>::Zero();
+  /// Their second derivatives [rad/s²].
+  Vector3<Scalar> reference_euler_accel = Vector3<Scalar>::Zero();
+  /// (e1, e2, e3x, e3y, e4x, e4y, e7, e8, e9, e10, e11, e12) of Section III.
+  Eigen::Matrix<Scalar, 12, 1> errors = Eigen::Matrix<Scalar, 12, 1>::Zero();
+  /// Commanded acceleration (a_x, a_y, a_z) [m/s²], after the tilt limit.
+  Vector3<Scalar> commanded_accel = Vector3<Scalar>::Zero();
+  /// ũ1 = g + a_z, eq. (14), after its floor [m/s²].
+  Scalar collective_accel = Scalar(0);
+  /// Every guard that acted and every error.
+  Status status;
+};
+
+/// Cascade controller for a position law (StateTransformationLaw or SmallAngleLaw).
+/// Holds only fixed-size state (the command filter and the last Ωr); no allocation.
+template <class Scalar, class PositionLaw>
+class CascadeController {
+ public:
+  using Output = ControlOutput<Scalar>;
+
+  CascadeController(const QuadrotorParameters<Scalar>& params,
+                    const ControllerConfig<Scalar>& config) noexcept
+      : params_(params),
+        config_(config),
+        params_check_(validate(params)),
+        config_check_(validate(config)),
+        filter_(is_positive_finite(config.filter_natural_frequency)
+                    ? config.filter_natural_frequency
+                    : Scalar(1),
+                is_positive_finite(config.control_period) ? config.control_period : Scalar(1)) {}
+
+  /// Result of validating the parameters, then the configuration. A step with an invalid
+  /// one returns kInvalidConfiguration and zero rotor speeds.
+  Validation validation() const noexcept {
+    return params_check_.ok ? config_check_ : params_check_;
+  }
+  const QuadrotorParameters<Scalar>& parameters() const noexcept { return params_; }
+  const ControllerConfig<Scalar>& config() const noexcept { return config_; }
+  static constexpr const char* name() noexcept { return PositionLaw::kName; }
+
+  /// Forgets the command filter and the last rotor speeds (call before a new flight).
+  void reset() noexcept {
+    filter_.clear();
+    last_omega_r_ = Scalar(0);
+  }
+
+  /// One control step. Always finite output; see ControlOutput::status.
+  Status step(const PaperState<Scalar>& x, const TrajectorySample<Scalar>& ref,
+              Output& out) noexcept {
+    out = Output{};
+    if (!params_check_.ok || !config_check_.ok) {
+      out.status.set(StatusFlag::kInvalidConfiguration);
+      return out.status;
+    }
+    if (!x.is_finite() || !ref.is_finite()) {
+      out.status.set(x.is_finite() ? StatusFlag::kNonFiniteReference : StatusFlag::kNonFiniteState);
+      return fallback(out);
+    }
+    compute(x, ref, out);
+    if (!output_finite(out)) {
+      const Status kept = out.status;
+      out = Output{};
+      out.status = kept;
+      out.status.set(StatusFlag::kNonFiniteCommand);
+      return fallback(out);
+    }
+    last_omega_r_ = out.omega_r;
+    return out.status;
+  }
+
+ private:
+  void compute(const PaperState<Scalar>& x, const TrajectorySample<Scalar>& ref,
+               Output& out) noexcept {
+    const BacksteppingGains<Scalar>& g = config_.gains;
+    const ControllerLimits<Scalar>& lim = config_.limits;
+    const EulerTrig<Scalar> trig(x.euler);
+    if (!roll_pitch_in_domain(x.euler)) out.status.set(StatusFlag::kAttitudeOutOfDomain);
+
+    // Altitude, eqs. (7)–(10): T1 v1 = −k2 e2 + x̄6' − e1 =: a_z; ũ1 = g + a_z, eq. (14).
+    const Scalar e1 = x.position.z() - ref.position.z();
+    const Scalar de1 = x.velocity.z() - ref.velocity.z();
+    const BacksteppingTerms<Scalar> alt =
+        backstepping_step(g.k1, g.k2, e1, de1, ref.acceleration.z());
+    Scalar collective = params_.gravity + alt.command;
+    // With u1 from eq. (11) the altitude loop is feedback-linearised: z̈ = a_z exactly, so
+    // ë1 = a_z − z̈_d, and the derivatives of ũ1 follow exactly.
+    const Scalar kpz = Scalar(1) + g.k1 * g.k2;
+    const Scalar kdz = g.k1 + g.k2;
+    const CommandDerivatives<Scalar, Scalar> dcol = pd_command_derivatives(
+        kpz, kdz, de1, alt.command - ref.acceleration.z(), ref.jerk.z(), ref.snap.z());
+    Jet<Scalar> col{collective, dcol.rate, dcol.accel};
+    if (!(collective >= lim.min_collective_acceleration)) {
+      collective = lim.min_collective_acceleration;
+      col = Jet<Scalar>{collective, Scalar(0), Scalar(0)};
+      out.status.set(StatusFlag::kCollectiveAccelerationFloor);
+    }
+
+    // Collective thrust, eq. (11) (or SAA), with the guard on cos φ cos θ.
+    Scalar tilt_cosine = trig.cr * trig.cp;
+    if (PositionLaw::kCompensatesTilt && !(tilt_cosine >= lim.min_tilt_cosine)) {
+      tilt_cosine = lim.min_tilt_cosine;
+      out.status.set(StatusFlag::kTiltCompensationLimited);
+    }
+    const Scalar u1 = PositionLaw::thrust(params_.mass, collective, tilt_cosine);
+
+    // Yaw first: its commanded acceleration is the model-predicted ψ̈ for the transformation.
+    const Vector3<Scalar> f_drift = paper_model_drift(params_, x.euler_rate, last_omega_r_);
+    const Scalar e11 = wrap_angle(x.euler.z() - ref.yaw);
+    const Scalar de11 = x.euler_rate.z() - ref.yaw_rate;
+    const BacksteppingTerms<Scalar> yaw =
+        backstepping_step(g.k11, g.k12, e11, de11, ref.yaw_acceleration);
+    const Jet<Scalar> yaw_jet{x.euler.z(), x.euler_rate.z(), yaw.command};
+
+    // Position, eqs. (19)–(22): commanded horizontal acceleration T2 u_p.
+    const Vector2<Scalar> e3 = x.position.template head<2>() - ref.position.template head<2>();
+    const Vector2<Scalar> de3 = x.velocity.template head<2>() - ref.velocity.template head<2>();
+    const Vector2<Scalar> ref_acc = ref.acceleration.template head<2>();
+    const BacksteppingTerms<Vector2<Scalar>> pos =
+        PositionLaw::horizontal_command(config_, e3, de3, ref_acc);
+    // Its derivatives: ë3 from the model-predicted acceleration R e_z u1/m (eq. (15)).
+    const Vector2<Scalar> predicted_acc =
+        thrust_direction(trig).template head<2>() * (u1 / params_.mass);
+    const Vector2<Scalar> pd = PositionLaw::pd_gains(config_);
+    const CommandDerivatives<Scalar, Vector2<Scalar>> dpos = pd_command_derivatives(
+        pd.x(), pd.y(), de3, Vector2<Scalar>(predicted_acc - ref_acc),
+        Vector2<Scalar>(ref.jerk.template head<2>()), Vector2<Scalar>(ref.snap.template head<2>()));
+    const Jet<Vector2<Scalar>> a_jet{pos.command, dpos.rate, dpos.accel};
+
+    // Reference roll and pitch, eq. (25) (or SAA), then their derivatives per the option.
+    const ReferenceAttitude<Scalar> ra =
+        PositionLaw::reference(a_jet, col, yaw_jet, params_.gravity, lim.max_reference_tilt);
+    out.status.merge(ra.status);
+    Vector3<Scalar> ref_euler(ra.angle.x(), ra.angle.y(), ref.yaw);
+    Vector3<Scalar> ref_rate(ra.rate.x(), ra.rate.y(), ref.yaw_rate);
+    Vector3<Scalar> ref_accel(ra.accel.x(), ra.accel.y(), ref.yaw_acceleration);
+    switch (config_.derivatives) {
+      case ReferenceDerivatives::kAnalytic:
+        break;
+      case ReferenceDerivatives::kCommandFilter:
+        filter_.update(ra.angle);
+        ref_euler.template head<2>() = filter_.value();
+        ref_rate.template head<2>() = filter_.rate();
+        ref_accel.template head<2>() = filter_.accel();
+        break;
+      case ReferenceDerivatives::kNone:
+        ref_rate.template head<2>().setZero();
+        ref_accel.template head<2>().setZero();
+        break;
+    }
+
+    // Roll and pitch, eqs. (27)–(31), (33); the yaw terms repeat eqs. (32), (34).
+    const AttitudeTerms<Scalar> att =
+        attitude_backstepping(g, x.euler, x.euler_rate, ref_euler, ref_rate, ref_accel);
+    Vector3<Scalar> torque;
+    if (config_.torque_mapping == TorqueMapping::kRigidBody) {
+      torque = torques_for_rigid_body(params_, trig, x.euler_rate, last_omega_r_, att.euler_accel);
+    } else {
+      const Vector3<Scalar> inertia(params_.inertia_xx, params_.inertia_yy, params_.inertia_zz);
+      torque = inertia.cwiseProduct(att.euler_accel - f_drift);
+    }
+
+    out.requested_input = Vector4<Scalar>(u1, torque.x(), torque.y(), torque.z());
+    const RotorCommand<Scalar> rotors = input_to_rotor_speeds(params_, out.requested_input);
+    out.status.merge(rotors.status);
+    out.input = rotors.achieved.u;
+    out.rotor_speed = rotors.speed;
+    out.omega_r = rotors.achieved.omega_r;
+    out.reference_euler = ref_euler;
+    out.reference_euler_rate = ref_rate;
+    out.reference_euler_accel = ref_accel;
+    out.errors << alt.outer_error, alt.inner_error, pos.outer_error, pos.inner_error,
+        att.outer_error.x(), att.inner_error.x(), att.outer_error.y(), att.inner_error.y(),
+        att.outer_error.z(), att.inner_error.z();
+    out.commanded_accel = Vector3<Scalar>(ra.horizontal_accel.x(), ra.horizontal_accel.y(),
+                                          collective - params_.gravity);
+    out.collective_accel = collective;
+  }
+
+  /// Safe fallback after an error: level hover thrust, zero torques, hover rotor speeds.
+  Status fallback(Output& out) const noexcept {
+    const Vector4<Scalar> hover(params_.mass * params_.gravity, Scalar(0), Scalar(0), Scalar(0));
+    const RotorCommand<Scalar> rotors = input_to_rotor_speeds(params_, hover);
+    out.requested_input = hover;
+    out.input = rotors.achieved.u;
+    out.rotor_speed = rotors.speed;
+    out.omega_r = rotors.achieved.omega_r;
+    out.collective_accel = params_.gravity;
+    out.commanded_accel.setZero();
+    return out.status;
+  }
+
+  static bool output_finite(const Output& o) noexcept {
+    return all_finite(o.input) && all_finite(o.requested_input) && all_finite(o.rotor_speed) &&
+           std::isfinite(o.omega_r) && all_finite(o.reference_euler) &&
+           all_finite(o.reference_euler_rate) && all_finite(o.reference_euler_accel) &&
+           all_finite(o.errors) && all_finite(o.commanded_accel) &&
+           std::isfinite(o.collective_accel) && !o.status.has(StatusFlag::kNonFiniteCommand);
+  }
+
+  QuadrotorParameters<Scalar> params_;
+  ControllerConfig<Scalar> config_;
+  Validation params_check_;
+  Validation config_check_;
+  CommandFilter<Scalar, 2> filter_;
+  Scalar last_omega_r_ = Scalar(0);
+};
+
+/// The paper's controller: backstepping with the exact state transformation.
+template <class Scalar>
+using StateTransformationController = CascadeController<Scalar, StateTransformationLaw>;
+/// The paper's baseline: PD position control with the small-angle assumption.
+template <class Scalar>
+using SmallAnglePdController = CascadeController<Scalar, SmallAngleLaw>;
+
+using StateTransformationControllerd = StateTransformationController<double>;
+using StateTransformationControllerf = StateTransformationController<float>;
+using SmallAnglePdControllerd = SmallAnglePdController<double>;
+using SmallAnglePdControllerf = SmallAnglePdController<float>;
+
+}  // namespace quadctl

@@ -1,0 +1,128 @@
+/// @file
+/// Gains, guards and options of the cascade controllers, with validation.
+///
+/// Units: gains in 1/s; angles in rad; accelerations in m/s².
+#pragma once
+
+#include "quadctl/core/math.hpp"
+#include "quadctl/core/validation.hpp"
+
+namespace quadctl {
+
+/// Backstepping gains k1..k12 of Section III (k5, k6 do not exist in the paper).
+/// Defaults (not in the paper): the loops get faster inwards. Position k3 = k4 = 2 and
+/// altitude k1 = k2 = 2 put the translational poles near −2 rad/s (with k_p = 1 + k3 k4 = 5,
+/// k_d = k3 + k4 = 4), keeping the circle2160 transient below 40° of reference tilt.
+/// Attitude 12/s and 12/s put the attitude poles near −12 rad/s: six times the position
+/// loop and well inside the 100 Hz sampling (ω·dt = 0.12).
+template <class Scalar>
+struct BacksteppingGains {
+  Scalar k1 = Scalar(2), k2 = Scalar(2);     ///< altitude, eqs. (8), (10)
+  Scalar k3 = Scalar(2), k4 = Scalar(2);     ///< position, eqs. (20), (22)
+  Scalar k7 = Scalar(12), k8 = Scalar(12);   ///< roll, eqs. (28), (30)
+  Scalar k9 = Scalar(12), k10 = Scalar(12);  ///< pitch, eqs. (33), (31)
+  Scalar k11 = Scalar(6), k12 = Scalar(6);   ///< yaw, eqs. (34), (32)
+};
+
+/// Gains of the SAA PD position law a_c = P̈_d − k_p e − k_d ė (SPEC §3).
+template <class Scalar>
+struct PdGains {
+  Scalar kp = Scalar(5);  ///< [1/s²]; default 1 + k3 k4 of the default backstepping gains
+  Scalar kd = Scalar(4);  ///< [1/s];  default k3 + k4
+
+  /// The PD gains equivalent to backstepping position gains: k_p = 1 + k3 k4, k_d = k3 + k4.
+  static PdGains equivalent_to(const BacksteppingGains<Scalar>& g) noexcept {
+    return PdGains{Scalar(1) + g.k3 * g.k4, g.k3 + g.k4};
+  }
+};
+
+/// Guards of SPEC §2.7. Each one sets its StatusFlag when it acts.
+template <class Scalar>
+struct ControllerLimits {
+  /// Largest angle between the commanded thrust vector and world z [rad]. It bounds both
+  /// |φ_d| and |θ_d|. Default 60°: well below Assumption 1's 90°, and above the 38° that the
+  /// default gains ask for in the circle2160 transient.
+  Scalar max_reference_tilt = deg_to_rad(Scalar(60));
+  /// Lower bound of ũ1 = T1 u1 (eq. (14)) [m/s²], keeping T2 of eq. (18) invertible.
+  /// Default 1 m/s² (about 0.1 g): a near free-fall command still keeps thrust pointing up.
+  Scalar min_collective_acceleration = Scalar(1);
+  /// Lower bound of cos φ cos θ in eq. (11), keeping T1 of eq. (6) invertible.
+  /// Default cos 75° ≈ 0.26: thrust compensation stays below 3.9× hover.
+  Scalar min_tilt_cosine = Scalar(0.2588190451025208);
+};
+
+/// How the attitude loop gets φ̇_d, φ̈_d, θ̇_d, θ̈_d (SPEC §2.6).
+enum class ReferenceDerivatives {
+  /// Chain rule through eqs. (14)–(25) with the reference's jerk and snap and the
+  /// model-predicted acceleration (default: exact in the absence of lag, no tuning).
+  kAnalytic,
+  /// Second-order critically damped command filter of the raw reference angles
+  /// (Farrell et al., IEEE TAC 2009, without the compensated-error signals).
+  kCommandFilter,
+  /// Zero derivatives: what a naive implementation does. For the ablation only.
+  kNone,
+};
+
+/// How the attitude loop turns desired Euler-angle accelerations into body torques.
+enum class TorqueMapping {
+  /// u_i = I_ii (Θ̈_des,i − f_i), eqs. (30)–(32): exact for the paper's model, eq. (3).
+  kPaperModel,
+  /// τ = I ω̇_des + ω × (I ω + J Ωr e_z), ω = W Θ̇, ω̇_des = W Θ̈_des + Ẇ Θ̇: exact for the
+  /// Newton-Euler rigid body, eqs. (1)–(2). Use it on a real vehicle.
+  kRigidBody,
+};
+
+/// Everything a cascade controller needs besides the vehicle's parameters.
+template <class Scalar>
+struct ControllerConfig {
+  BacksteppingGains<Scalar> gains;
+  PdGains<Scalar> pd = PdGains<Scalar>::equivalent_to(BacksteppingGains<Scalar>{});
+  ControllerLimits<Scalar> limits;
+  ReferenceDerivatives derivatives = ReferenceDerivatives::kAnalytic;
+  TorqueMapping torque_mapping = TorqueMapping::kPaperModel;
+  /// Natural frequency of the command filter [rad/s] (kCommandFilter only). Default 40 rad/s:
+  /// over three times the attitude bandwidth, ω·dt = 0.4 (the filter is discretised exactly).
+  Scalar filter_natural_frequency = Scalar(40);
+  /// Control period [s]; the paper samples at 0.01 s. Used by the command filter.
+  Scalar control_period = Scalar(0.01);
+};
+
+using ControllerConfigd = ControllerConfig<double>;
+using ControllerConfigf = ControllerConfig<float>;
+
+/// Checks every gain, guard and option; reports the first wrong field.
+template <class Scalar>
+Validation validate(const ControllerConfig<Scalar>& c) noexcept {
+  const BacksteppingGains<Scalar>& g = c.gains;
+  const Scalar gains[] = {g.k1, g.k2, g.k3, g.k4, g.k7, g.k8, g.k9, g.k10, g.k11, g.k12};
+  const char* names[] = {"gains.k1", "gains.k2", "gains.k3",  "gains.k4",  "gains.k7",
+                         "gains.k8", "gains.k9", "gains.k10", "gains.k11", "gains.k12"};
+  for (int i = 0; i < 10; ++i) {
+    if (!is_positive_finite(gains[i]))
+      return Validation::fail(names[i], "must be positive and finite");
+  }
+  if (!is_positive_finite(c.pd.kp)) return Validation::fail("pd.kp", "must be positive and finite");
+  if (!is_positive_finite(c.pd.kd)) return Validation::fail("pd.kd", "must be positive and finite");
+  const Scalar tilt = c.limits.max_reference_tilt;
+  if (!is_positive_finite(tilt) || !(tilt < pi<Scalar>() / Scalar(2)))
+    return Validation::fail("limits.max_reference_tilt", "must lie in (0, pi/2)");
+  if (!is_positive_finite(c.limits.min_collective_acceleration))
+    return Validation::fail("limits.min_collective_acceleration", "must be positive and finite");
+  const Scalar cmin = c.limits.min_tilt_cosine;
+  if (!is_positive_finite(cmin) || !(cmin < Scalar(1)))
+    return Validation::fail("limits.min_tilt_cosine", "must lie in (0, 1)");
+  if (c.derivatives != ReferenceDerivatives::kAnalytic &&
+      c.derivatives != ReferenceDerivatives::kCommandFilter &&
+      c.derivatives != ReferenceDerivatives::kNone)
+    return Validation::fail("derivatives", "unknown ReferenceDerivatives value");
+  if (c.torque_mapping != TorqueMapping::kPaperModel &&
+      c.torque_mapping != TorqueMapping::kRigidBody)
+    return Validation::fail("torque_mapping", "unknown TorqueMapping value");
+  if (!is_positive_finite(c.filter_natural_frequency))
+    return Validation::fail("filter_natural_frequency", "must be positive and finite");
+  if (!is_positive_finite(c.control_period))
+    return Validation::fail("control_period", "must be positive and finite");
+  return Validation::pass();
+}
+
+}  // namespace quadctl

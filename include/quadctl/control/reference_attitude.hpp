@@ -1,0 +1,163 @@
+/// @file
+/// Reference roll and pitch from a commanded acceleration: the exact state transformation
+/// (eqs. (14)–(25)) and the small-angle assumption (SAA, SPEC §3), each with the analytic
+/// first and second time derivatives that the attitude loop needs (SPEC §2.6).
+///
+/// Frame and convention block
+/// - World frame E, z up; ZYX Euler angles; the commanded acceleration is
+///   A = (a_x, a_y, ũ1 − g) with ũ1 = T1 u1 = g + a_z (eq. (14)).
+/// - Horizontal rotation by yaw: M(ψ) = [[cψ, sψ], [sψ, −cψ]], so T2 = ũ1 M(ψ) (eq. (18)).
+///   M is symmetric and M² = I, hence T2⁻¹ = M(ψ)/ũ1 for every ψ: yaw is unrestricted.
+#pragma once
+
+#include "quadctl/core/math.hpp"
+#include "quadctl/core/status.hpp"
+
+namespace quadctl {
+
+/// A quantity with its first and second time derivatives.
+template <class T>
+struct Jet {
+  T value;
+  T rate;
+  T accel;
+};
+
+/// Reference roll and pitch with their derivatives.
+template <class Scalar>
+struct ReferenceAttitude {
+  Vector2<Scalar> angle = Vector2<Scalar>::Zero();  ///< (φ_d, θ_d) [rad]
+  Vector2<Scalar> rate = Vector2<Scalar>::Zero();   ///< (φ̇_d, θ̇_d) [rad/s]
+  Vector2<Scalar> accel = Vector2<Scalar>::Zero();  ///< (φ̈_d, θ̈_d) [rad/s²]
+  /// The horizontal acceleration actually used (after the tilt limit) [m/s²].
+  Vector2<Scalar> horizontal_accel = Vector2<Scalar>::Zero();
+  /// kReferenceTiltLimited when the tilt limit acted (derivatives are then zero: the
+  /// limited reference is a fallback, not a trajectory to feed forward).
+  Status status;
+};
+
+namespace detail {
+
+/// h = M(ψ) a and its first two derivatives, for a(t) and ψ(t) given as jets.
+/// With M' = dM/dψ = [[−sψ, cψ], [cψ, sψ]] and M'' = −M:
+/// ḣ = M ȧ + ψ̇ M' a,  ḧ = M ä + 2ψ̇ M' ȧ + ψ̈ M' a − ψ̇² M a.
+template <class Scalar>
+Jet<Vector2<Scalar>> rotate_by_yaw(const Jet<Vector2<Scalar>>& a, const Jet<Scalar>& yaw) noexcept {
+  const Scalar s = std::sin(yaw.value);
+  const Scalar c = std::cos(yaw.value);
+  Matrix2<Scalar> m;
+  m << c, s, s, -c;
+  Matrix2<Scalar> dm;
+  dm << -s, c, c, s;
+  const Vector2<Scalar> ma = m * a.value;
+  const Vector2<Scalar> dma = dm * a.value;
+  Jet<Vector2<Scalar>> h;
+  h.value = ma;
+  h.rate = m * a.rate + yaw.rate * dma;
+  h.accel = m * a.accel + Scalar(2) * yaw.rate * (dm * a.rate) + yaw.accel * dma -
+            yaw.rate * yaw.rate * ma;
+  return h;
+}
+
+/// f = atan(x) with its derivatives for a jet x.
+template <class Scalar>
+Jet<Scalar> atan_jet(const Jet<Scalar>& x) noexcept {
+  const Scalar d = Scalar(1) / (Scalar(1) + x.value * x.value);
+  const Scalar rate = x.rate * d;
+  const Scalar accel = x.accel * d - Scalar(2) * x.value * x.rate * rate * d;
+  return {std::atan(x.value), rate, accel};
+}
+
+/// Scales the horizontal acceleration so that |a_h| ≤ limit; true when it acted.
+template <class Scalar>
+bool limit_norm(Vector2<Scalar>& a, Scalar limit) noexcept {
+  const Scalar norm = std::hypot(a.x(), a.y());
+  if (norm > limit) {
+    a *= limit / norm;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace detail
+
+/// Exact state transformation: reference roll and pitch that make the thrust ũ1-scaled
+/// direction produce the commanded horizontal acceleration a for the current yaw.
+///
+/// u_p = T2⁻¹ a = M(ψ) a / ũ1 (eq. (22) with eq. (18)), θ_d = atan(u11),
+/// φ_d = atan(u22 / sec θ_d) (eq. (25)). Putting these angles into eq. (15) with
+/// u1 = m ũ1 /(cφ cθ) reproduces a exactly.
+/// Derivatives: chain rule through the same equations. Requires ũ1 > 0 (the caller's
+/// ũ1 floor guarantees it).
+/// @note See Eqs. (14)–(18), (22), (25).
+template <class Scalar>
+ReferenceAttitude<Scalar> state_transformation_reference(Jet<Vector2<Scalar>> a,
+                                                         const Jet<Scalar>& collective,
+                                                         const Jet<Scalar>& yaw,
+                                                         Scalar max_tilt) noexcept {
+  ReferenceAttitude<Scalar> out;
+  const Scalar u = collective.value;
+  if (detail::limit_norm(a.value, u * std::tan(max_tilt))) {
+    out.status.set(StatusFlag::kReferenceTiltLimited);
+    a.rate.setZero();
+    a.accel.setZero();
+  }
+  out.horizontal_accel = a.value;
+  const Jet<Vector2<Scalar>> h = detail::rotate_by_yaw(a, yaw);
+  // u_p = h / ũ1 and derivatives: ẋ = (ḣ − x U̇)/U, ẍ = (ḧ − 2 ẋ U̇ − x Ü)/U.
+  const Scalar inv_u = Scalar(1) / u;
+  Jet<Vector2<Scalar>> up;
+  up.value = h.value * inv_u;
+  up.rate = (h.rate - up.value * collective.rate) * inv_u;
+  up.accel =
+      (h.accel - Scalar(2) * up.rate * collective.rate - up.value * collective.accel) * inv_u;
+  if (out.status.has(StatusFlag::kReferenceTiltLimited)) {
+    up.rate.setZero();
+    up.accel.setZero();
+  }
+  // θ_d = atan(u11), eq. (25).
+  const Jet<Scalar> pitch = detail::atan_jet(Jet<Scalar>{up.value.x(), up.rate.x(), up.accel.x()});
+  // φ_d = atan(u22 cos θ_d) with cos θ_d = w = (1 + u11²)^(−1/2), eq. (25):
+  // ẇ = −u11 u̇11 w³, ẅ = −(u̇11² + u11 ü11) w³ + 3 u11² u̇11² w⁵.
+  const Scalar p = up.value.x();
+  const Scalar dp = up.rate.x();
+  const Scalar ddp = up.accel.x();
+  const Scalar w = Scalar(1) / std::sqrt(Scalar(1) + p * p);
+  const Scalar w3 = w * w * w;
+  const Scalar dw = -p * dp * w3;
+  const Scalar ddw = -(dp * dp + p * ddp) * w3 + Scalar(3) * p * p * dp * dp * w3 * w * w;
+  const Scalar q = up.value.y();
+  const Scalar dq = up.rate.y();
+  const Scalar ddq = up.accel.y();
+  const Jet<Scalar> s{q * w, dq * w + q * dw, ddq * w + Scalar(2) * dq * dw + q * ddw};
+  const Jet<Scalar> roll = detail::atan_jet(s);
+  out.angle = Vector2<Scalar>(roll.value, pitch.value);
+  out.rate = Vector2<Scalar>(roll.rate, pitch.rate);
+  out.accel = Vector2<Scalar>(roll.accel, pitch.accel);
+  return out;
+}
+
+/// Small-angle assumption (SAA, SPEC §3): θ_d = (a_x cψ + a_y sψ)/g,
+/// φ_d = (a_x sψ − a_y cψ)/g, i.e. (θ_d, φ_d) = M(ψ) a / g; derivatives by the same linear map.
+/// The tilt limit bounds |a|/g, hence both |φ_d| and |θ_d|.
+template <class Scalar>
+ReferenceAttitude<Scalar> small_angle_reference(Jet<Vector2<Scalar>> a, const Jet<Scalar>& yaw,
+                                                Scalar gravity, Scalar max_tilt) noexcept {
+  ReferenceAttitude<Scalar> out;
+  if (detail::limit_norm(a.value, gravity * max_tilt)) {
+    out.status.set(StatusFlag::kReferenceTiltLimited);
+    a.rate.setZero();
+    a.accel.setZero();
+  }
+  out.horizontal_accel = a.value;
+  const Jet<Vector2<Scalar>> h = detail::rotate_by_yaw(a, yaw);
+  const Scalar inv_g = Scalar(1) / gravity;
+  out.angle = Vector2<Scalar>(h.value.y(), h.value.x()) * inv_g;
+  if (!out.status.has(StatusFlag::kReferenceTiltLimited)) {
+    out.rate = Vector2<Scalar>(h.rate.y(), h.rate.x()) * inv_g;
+    out.accel = Vector2<Scalar>(h.accel.y(), h.accel.x()) * inv_g;
+  }
+  return out;
+}
+
+}  // namespace quadctl

@@ -1,0 +1,78 @@
+/// @file
+/// The paper's quadrotor model, eq. (3), with the physical rotor gyroscopic term.
+///
+/// Frame and convention block
+/// - World frame E, z up, gravity −g e_z; ZYX Euler angles; SI units.
+/// - Translational part: P̈ = R e_z u1/m − g e_z (third column of R, eq. (3)).
+/// - Rotational part: Euler-angle accelerations with the small-rate approximation of eq. (3)
+///   (body rates ≈ Euler-angle rates). The gyroscopic torque of the rotors is the physical
+///   −ω × (J Ωr e_z) = (−J Ωr θ̇, +J Ωr φ̇, 0): the paper prints both signs negative
+///   (SPEC §2.4); roll and pitch terms have opposite signs here.
+#pragma once
+
+#include "quadctl/model/paper_state.hpp"
+#include "quadctl/model/parameters.hpp"
+#include "quadctl/model/rotation.hpp"
+#include "quadctl/model/rotor_map.hpp"
+
+namespace quadctl {
+
+/// Drift terms (f1, f2, f3) of the rotational part of eq. (3) [rad/s²]:
+/// φ̈ = f1 + u2/Ixx, θ̈ = f2 + u3/Iyy, ψ̈ = f3 + u4/Izz.
+/// @note See Eqs. (26), (31), (32), with f2 = φ̇ψ̇(...) (SPEC §2.2) and the physical
+/// gyroscopic signs (SPEC §2.4).
+template <class Scalar>
+Vector3<Scalar> paper_model_drift(const QuadrotorParameters<Scalar>& p,
+                                  const Vector3<Scalar>& euler_rate, Scalar omega_r) noexcept {
+  const Scalar dr = euler_rate.x();
+  const Scalar dp = euler_rate.y();
+  const Scalar dy = euler_rate.z();
+  const Scalar jw = p.rotor_inertia * omega_r;
+  return Vector3<Scalar>(
+      dp * dy * (p.inertia_yy - p.inertia_zz) / p.inertia_xx - jw * dp / p.inertia_xx,
+      dr * dy * (p.inertia_zz - p.inertia_xx) / p.inertia_yy + jw * dr / p.inertia_yy,
+      dr * dp * (p.inertia_xx - p.inertia_yy) / p.inertia_zz);
+}
+
+/// The paper's model, eq. (3). State: PaperState.
+template <class Scalar>
+class PaperModel {
+ public:
+  using State = PaperState<Scalar>;
+
+  explicit PaperModel(const QuadrotorParameters<Scalar>& params) noexcept : params_(params) {}
+
+  const QuadrotorParameters<Scalar>& parameters() const noexcept { return params_; }
+
+  /// Time derivative of the state for held inputs.
+  /// @note See Eq. (3).
+  State derivative(const State& x, const PlantInput<Scalar>& in) const noexcept {
+    const EulerTrig<Scalar> trig(x.euler);
+    State dx;
+    dx.position = x.velocity;
+    dx.velocity = thrust_direction(trig) * (in.u(0) / params_.mass);
+    dx.velocity.z() -= params_.gravity;
+    dx.euler = x.euler_rate;
+    const Vector3<Scalar> f = paper_model_drift(params_, x.euler_rate, in.omega_r);
+    dx.euler_rate = f + Vector3<Scalar>(in.u(1) / params_.inertia_xx, in.u(2) / params_.inertia_yy,
+                                        in.u(3) / params_.inertia_zz);
+    return dx;
+  }
+
+  /// The controllers' state form (identity for this model).
+  static PaperState<Scalar> to_paper_state(const State& x) noexcept { return x; }
+  /// Builds a model state from the paper's state form (identity for this model).
+  static State from_paper_state(const PaperState<Scalar>& x) noexcept { return x; }
+  /// Valid domain of the model: finite, and |φ|, |θ| < π/2 (Assumption 1).
+  static bool in_domain(const State& x) noexcept {
+    return x.is_finite() && roll_pitch_in_domain(x.euler);
+  }
+
+ private:
+  QuadrotorParameters<Scalar> params_;
+};
+
+using PaperModeld = PaperModel<double>;
+using PaperModelf = PaperModel<float>;
+
+}  // namespace quadctl

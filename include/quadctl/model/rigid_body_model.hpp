@@ -1,0 +1,126 @@
+/// @file
+/// Full Newton-Euler rigid-body model of the quadrotor, eqs. (1)–(2).
+///
+/// Frame and convention block
+/// - World frame E, z up, gravity −g e_z; ZYX Euler angles; SI units.
+/// - State: position in E, Euler angles, body-frame linear velocity V^B = (u, v, w) and
+///   body-frame angular velocity ω^B = (p, q, r).
+/// - Kinematics, eq. (1): Ṗ = R V^B, Θ̇ = T ω^B (R corrected per SPEC §2.1).
+/// - Dynamics, eq. (2): m V̇ + ω × (m V) = F^B with F^B = Rᵀ(−m g e_z) + u1 e_z;
+///   I ω̇ + ω × (I ω) = τ^B − ω × (J Ωr e_z) (physical rotor gyroscopic torque, SPEC §2.4),
+///   τ^B = (u2, u3, u4).
+#pragma once
+
+#include "quadctl/model/paper_state.hpp"
+#include "quadctl/model/parameters.hpp"
+#include "quadctl/model/rotation.hpp"
+#include "quadctl/model/rotor_map.hpp"
+
+namespace quadctl {
+
+/// State of the rigid-body model. A vector space under + and scalar *, for RK4.
+template <class Scalar>
+struct RigidBodyState {
+  Vector3<Scalar> position = Vector3<Scalar>::Zero();       ///< (X, Y, Z) in E [m]
+  Vector3<Scalar> euler = Vector3<Scalar>::Zero();          ///< (φ, θ, ψ) [rad]
+  Vector3<Scalar> body_velocity = Vector3<Scalar>::Zero();  ///< V^B = (u, v, w) [m/s]
+  Vector3<Scalar> body_rate = Vector3<Scalar>::Zero();      ///< ω^B = (p, q, r) [rad/s]
+
+  bool is_finite() const noexcept {
+    return all_finite(position) && all_finite(euler) && all_finite(body_velocity) &&
+           all_finite(body_rate);
+  }
+  friend RigidBodyState operator+(const RigidBodyState& a, const RigidBodyState& b) noexcept {
+    return {a.position + b.position, a.euler + b.euler, a.body_velocity + b.body_velocity,
+            a.body_rate + b.body_rate};
+  }
+  friend RigidBodyState operator-(const RigidBodyState& a, const RigidBodyState& b) noexcept {
+    return {a.position - b.position, a.euler - b.euler, a.body_velocity - b.body_velocity,
+            a.body_rate - b.body_rate};
+  }
+  friend RigidBodyState operator*(Scalar k, const RigidBodyState& a) noexcept {
+    return {k * a.position, k * a.euler, k * a.body_velocity, k * a.body_rate};
+  }
+};
+
+using RigidBodyStated = RigidBodyState<double>;
+using RigidBodyStatef = RigidBodyState<float>;
+
+/// Rigid-body state → the paper's state form: Ṗ = R V^B, Θ̇ = T ω (eq. (1)).
+/// Requires cos θ ≠ 0 (check roll_pitch_in_domain first).
+template <class Scalar>
+PaperState<Scalar> to_paper_state(const RigidBodyState<Scalar>& x) noexcept {
+  const EulerTrig<Scalar> trig(x.euler);
+  PaperState<Scalar> out;
+  out.position = x.position;
+  out.velocity = rotation_matrix(trig) * x.body_velocity;
+  out.euler = x.euler;
+  out.euler_rate = euler_rate_matrix(trig) * x.body_rate;
+  return out;
+}
+
+/// The paper's state form → rigid-body state: V^B = Rᵀ Ṗ, ω = W Θ̇.
+template <class Scalar>
+RigidBodyState<Scalar> to_rigid_body_state(const PaperState<Scalar>& x) noexcept {
+  const EulerTrig<Scalar> trig(x.euler);
+  RigidBodyState<Scalar> out;
+  out.position = x.position;
+  out.euler = x.euler;
+  out.body_velocity = rotation_matrix(trig).transpose() * x.velocity;
+  out.body_rate = body_rate_matrix(trig) * x.euler_rate;
+  return out;
+}
+
+/// Full Newton-Euler rigid body, eqs. (1)–(2). State: RigidBodyState.
+template <class Scalar>
+class RigidBodyModel {
+ public:
+  using State = RigidBodyState<Scalar>;
+
+  explicit RigidBodyModel(const QuadrotorParameters<Scalar>& params) noexcept : params_(params) {}
+
+  const QuadrotorParameters<Scalar>& parameters() const noexcept { return params_; }
+
+  /// Time derivative of the state for held inputs.
+  /// @note See Eqs. (1) and (2).
+  State derivative(const State& x, const PlantInput<Scalar>& in) const noexcept {
+    const EulerTrig<Scalar> trig(x.euler);
+    const Matrix3<Scalar> rot = rotation_matrix(trig);
+    const Vector3<Scalar>& v = x.body_velocity;
+    const Vector3<Scalar>& w = x.body_rate;
+    State dx;
+    dx.position = rot * v;
+    dx.euler = euler_rate_matrix(trig) * w;
+    // Gravity in the body frame is Rᵀ(0, 0, −g): −g times the third row of R.
+    const Vector3<Scalar> gravity_body = -params_.gravity * rot.row(2).transpose();
+    dx.body_velocity = gravity_body - w.cross(v);
+    dx.body_velocity.z() += in.u(0) / params_.mass;
+    const Vector3<Scalar> inertia_diag(params_.inertia_xx, params_.inertia_yy, params_.inertia_zz);
+    Vector3<Scalar> momentum = inertia_diag.cwiseProduct(w);
+    momentum.z() += params_.rotor_inertia * in.omega_r;  // rotors' J Ωr e_z
+    const Vector3<Scalar> torque(in.u(1), in.u(2), in.u(3));
+    dx.body_rate = (torque - w.cross(momentum)).cwiseQuotient(inertia_diag);
+    return dx;
+  }
+
+  /// The controllers' state form (see quadctl::to_paper_state).
+  static PaperState<Scalar> to_paper_state(const State& x) noexcept {
+    return quadctl::to_paper_state(x);
+  }
+  /// Builds a model state from the paper's state form.
+  static State from_paper_state(const PaperState<Scalar>& x) noexcept {
+    return to_rigid_body_state(x);
+  }
+  /// Valid domain: finite, and |φ|, |θ| < π/2 (T of eq. (1) exists; Assumption 1).
+  static bool in_domain(const State& x) noexcept {
+    return x.is_finite() && roll_pitch_in_domain(x.euler);
+  }
+
+ private:
+  QuadrotorParameters<Scalar> params_;
+};
+
+using RigidBodyModeld = RigidBodyModel<double>;
+using RigidBodyModelf = RigidBodyModel<float>;
+
+}  // namespace quadctl

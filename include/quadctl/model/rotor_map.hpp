@@ -1,0 +1,121 @@
+/// @file
+/// Rotor speeds ↔ control inputs (u1, u2, u3, u4) and the residual rotor speed Ωr.
+///
+/// Frame and convention block ("+" layout, derived from the paper's input equations)
+/// - u2 = l b (Ω1² − Ω3²) is the torque about body +x. A thrust T at body position (x, y)
+///   gives torque (y T, −x T, ·), so rotor 1 sits at +y and rotor 3 at −y.
+/// - u3 = l b (Ω2² − Ω4²) is the torque about body +y, so rotor 2 sits at −x, rotor 4 at +x.
+/// - u4 = d (Ω1² − Ω2² + Ω3² − Ω4²) is the torque about body +z. A rotor spinning about +z
+///   (counter-clockwise seen from above) pushes the body with −d Ω², so rotors 1 and 3 spin
+///   about −z (clockwise) and rotors 2 and 4 about +z.
+/// - Ωr is the signed sum of the rotor speeds about body +z: Ωr = −Ω1 + Ω2 − Ω3 + Ω4
+///   (SPEC §2.3; the paper's "b(Ω1+Ω2+Ω3+Ω4)" is not a residual speed). The rotors'
+///   angular momentum is J Ωr e_z.
+/// - Rotor speeds are magnitudes [rad/s], within [min_rotor_speed, max_rotor_speed].
+#pragma once
+
+#include "quadctl/core/math.hpp"
+#include "quadctl/core/status.hpp"
+#include "quadctl/model/parameters.hpp"
+
+#include <algorithm>
+
+namespace quadctl {
+
+/// Inputs the plant sees: thrust and torques (u1..u4) and the residual rotor speed.
+template <class Scalar>
+struct PlantInput {
+  /// (u1, u2, u3, u4): collective thrust [N], roll, pitch and yaw torques [N m].
+  Vector4<Scalar> u = Vector4<Scalar>::Zero();
+  /// Ωr, signed sum of rotor speeds about body +z [rad/s].
+  Scalar omega_r = Scalar(0);
+};
+
+/// Spin direction of rotor i (0-based) about body +z: −1 for rotors 1, 3; +1 for 2, 4.
+template <class Scalar>
+constexpr Scalar rotor_spin_direction(int index) noexcept {
+  return (index % 2 == 0) ? Scalar(-1) : Scalar(1);
+}
+
+/// Rotor speeds → (u1..u4, Ωr), exactly the paper's input equations (with SPEC §2.3).
+/// @note See the equations after Eq. (3).
+template <class Scalar>
+PlantInput<Scalar> rotor_speeds_to_input(const QuadrotorParameters<Scalar>& p,
+                                         const Vector4<Scalar>& speed) noexcept {
+  const Vector4<Scalar> sq = speed.cwiseProduct(speed);
+  PlantInput<Scalar> in;
+  in.u(0) = p.thrust_factor * (sq(0) + sq(1) + sq(2) + sq(3));
+  in.u(1) = p.arm_length * p.thrust_factor * (sq(0) - sq(2));
+  in.u(2) = p.arm_length * p.thrust_factor * (sq(1) - sq(3));
+  in.u(3) = p.drag_factor * (sq(0) - sq(1) + sq(2) - sq(3));
+  in.omega_r = -speed(0) + speed(1) - speed(2) + speed(3);
+  return in;
+}
+
+/// Result of the inverse rotor map.
+template <class Scalar>
+struct RotorCommand {
+  /// Rotor speeds [rad/s], always within the limits and finite.
+  Vector4<Scalar> speed = Vector4<Scalar>::Zero();
+  /// The inputs these speeds really give (after any saturation), and their Ωr.
+  PlantInput<Scalar> achieved;
+  /// kThrustSaturated / kRollPitchTorqueSaturated / kYawTorqueSaturated when a limit acted;
+  /// kNonFiniteCommand when the request was not finite (speeds then hover speed).
+  Status status;
+};
+
+/// (u1..u4) → rotor speeds, with rotor-speed limits.
+///
+/// Saturation priority (documented contract): 1. the collective thrust u1 is kept, clamped
+/// only to [4 b Ω_min², 4 b Ω_max²]; 2. roll and pitch torque are kept as far as the range
+/// left at that thrust allows, scaled down together so that their direction is kept;
+/// 3. yaw torque gets what is left and is clamped. Each step that acts sets its flag.
+template <class Scalar>
+RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
+                                           const Vector4<Scalar>& u) noexcept {
+  RotorCommand<Scalar> cmd;
+  const Scalar lo = p.min_rotor_speed * p.min_rotor_speed;
+  const Scalar hi = p.max_rotor_speed * p.max_rotor_speed;
+  if (!all_finite(u)) {
+    cmd.status.set(StatusFlag::kNonFiniteCommand);
+    const Scalar hover = std::clamp(p.hover_rotor_speed(), p.min_rotor_speed, p.max_rotor_speed);
+    cmd.speed.setConstant(hover);
+    cmd.achieved = rotor_speeds_to_input(p, cmd.speed);
+    return cmd;
+  }
+  // Squared-speed components: Ω1² = w + r + y, Ω3² = w − r + y, Ω2² = w + q − y, Ω4² = w − q − y.
+  Scalar w = u(0) / (Scalar(4) * p.thrust_factor);
+  Scalar r = u(1) / (Scalar(2) * p.arm_length * p.thrust_factor);
+  Scalar q = u(2) / (Scalar(2) * p.arm_length * p.thrust_factor);
+  Scalar y = u(3) / (Scalar(4) * p.drag_factor);
+
+  if (w < lo || w > hi) {
+    w = std::clamp(w, lo, hi);
+    cmd.status.set(StatusFlag::kThrustSaturated);
+  }
+  const Scalar room = std::min(hi - w, w - lo);
+  const Scalar largest = std::max(std::abs(r), std::abs(q));
+  if (largest > room) {
+    const Scalar scale = largest > Scalar(0) ? room / largest : Scalar(0);
+    r *= scale;
+    q *= scale;
+    cmd.status.set(StatusFlag::kRollPitchTorqueSaturated);
+  }
+  // Yaw must keep every squared speed in [lo, hi]:
+  // pair (1,3): y ∈ [lo − w + |r|, hi − w − |r|];  pair (2,4): y ∈ [w + |q| − hi, w − |q| − lo].
+  const Scalar y_min = std::max(lo - w + std::abs(r), w + std::abs(q) - hi);
+  const Scalar y_max = std::min(hi - w - std::abs(r), w - std::abs(q) - lo);
+  if (y < y_min || y > y_max) {
+    y = std::clamp(y, std::min(y_min, y_max), std::max(y_min, y_max));
+    cmd.status.set(StatusFlag::kYawTorqueSaturated);
+  }
+  const Vector4<Scalar> sq(w + r + y, w + q - y, w - r + y, w - q - y);
+  for (int i = 0; i < 4; ++i) {
+    // The clamp only removes rounding (|excess| ~ eps·hi); the limits were enforced above.
+    cmd.speed(i) = std::sqrt(std::clamp(sq(i), lo, hi));
+  }
+  cmd.achieved = rotor_speeds_to_input(p, cmd.speed);
+  return cmd;
+}
+
+}  // namespace quadctl

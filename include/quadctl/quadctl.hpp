@@ -1,0 +1,36 @@
+/// @file
+/// Umbrella header: everything quadctl offers.
+///
+/// quadctl implements "Position Control of a Quadrotor Using State Transformation
+/// Technique": backstepping altitude, position and attitude control where the reference
+/// roll and pitch come from an exact state transformation, and the small-angle PD baseline.
+#pragma once
+
+#include "quadctl/core/math.hpp"
+#include "quadctl/core/status.hpp"
+#include "quadctl/core/validation.hpp"
+
+#include "quadctl/model/paper_model.hpp"
+#include "quadctl/model/paper_state.hpp"
+#include "quadctl/model/parameters.hpp"
+#include "quadctl/model/rigid_body_model.hpp"
+#include "quadctl/model/rotation.hpp"
+#include "quadctl/model/rotor_map.hpp"
+
+#include "quadctl/integration/rk4.hpp"
+
+#include "quadctl/trajectory/ascending_circle.hpp"
+#include "quadctl/trajectory/hover.hpp"
+#include "quadctl/trajectory/lissajous.hpp"
+#include "quadctl/trajectory/trajectory_sample.hpp"
+
+#include "quadctl/control/attitude_backstepping.hpp"
+#include "quadctl/control/backstepping_step.hpp"
+#include "quadctl/control/cascade_controller.hpp"
+#include "quadctl/control/command_filter.hpp"
+#include "quadctl/control/controller_config.hpp"
+#include "quadctl/control/position_laws.hpp"
+#include "quadctl/control/reference_attitude.hpp"
+
+#include "quadctl/simulation/closed_loop.hpp"
+#include "quadctl/simulation/tracking_metrics.hpp"

@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+# Unit and closed-loop tests: every tests/unit/*.cpp goes into one GoogleTest binary.
+file(GLOB QUADCTL_UNIT_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
+add_executable(quadctl_tests ${QUADCTL_UNIT_TEST_SOURCES})
+target_link_libraries(quadctl_tests PRIVATE quadctl::quadctl quadctl_warnings GTest::gtest_main)
+target_include_directories(quadctl_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(quadctl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Further suites, each in its own folder with its own CMakeLists.txt.
+foreach(suite consumer cli flight embedded fuzz)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
+    add_subdirectory(${suite})
+  endif()
+endforeach()
