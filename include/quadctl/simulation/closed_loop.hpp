@@ -24,7 +24,9 @@ template <class Scalar>
 struct SimulationConfig {
   Scalar duration = Scalar(20);          ///< [s]
   Scalar control_period = Scalar(0.01);  ///< dt [s]; the paper's sampling time
-  int substeps = 10;                     ///< RK4 steps per control period (≥ 1)
+  /// RK4 steps per control period (≥ 1). Default 1: on circle2160 the metrics agree to 7
+  /// digits for 1, 2, 4, 10 and 50 sub-steps (attitude poles at 12 rad/s, h·λ = 0.12).
+  int substeps = 1;
 
   /// Number of control periods: round(duration / dt), at least 1.
   std::int64_t periods() const noexcept {
