@@ -1,0 +1,188 @@
+/// @file
+/// Runs one circle-tracking scenario with a controller and plant chosen at run time, and
+/// streams each control period to an optional CSV sink. Shared by the examples.
+#pragma once
+
+#include <quadctl/quadctl.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace quadctl_examples {
+
+/// Which position law.
+enum class ControllerKind { kStateTransformation, kSmallAnglePd };
+/// Which plant.
+enum class ModelKind { kPaper, kRigidBody };
+
+inline const char* to_string(ControllerKind c) {
+  return c == ControllerKind::kStateTransformation ? "st-backstepping" : "saa-pd";
+}
+inline const char* to_string(ModelKind m) {
+  return m == ModelKind::kPaper ? "paper" : "rigid-body";
+}
+inline const char* to_string(quadctl::ReferenceDerivatives d) {
+  switch (d) {
+    case quadctl::ReferenceDerivatives::kAnalytic:
+      return "analytic";
+    case quadctl::ReferenceDerivatives::kCommandFilter:
+      return "command-filter";
+    case quadctl::ReferenceDerivatives::kNone:
+      return "none";
+  }
+  return "unknown";
+}
+inline const char* to_string(quadctl::TorqueMapping t) {
+  return t == quadctl::TorqueMapping::kPaperModel ? "paper" : "rigid-body";
+}
+
+/// The ascending circle of SPEC §4 plus timing. Defaults: circle2160.
+struct Scenario {
+  double degrees = 2160.0;
+  double duration = 20.0;   ///< [s]
+  double radius = 1.0;      ///< [m]
+  double climb_rate = 0.1;  ///< [m/s]
+  double yaw_rate = 0.0;    ///< [rad/s]
+  double dt = 0.01;         ///< control period [s]
+  int substeps = 1;         ///< RK4 sub-steps per period
+};
+
+/// What to run the scenario with.
+struct RunOptions {
+  ControllerKind controller = ControllerKind::kStateTransformation;
+  ModelKind model = ModelKind::kPaper;
+  quadctl::ReferenceDerivatives derivatives = quadctl::ReferenceDerivatives::kAnalytic;
+  quadctl::TorqueMapping torque_mapping = quadctl::TorqueMapping::kPaperModel;
+};
+
+/// Result of a run: how it ended and its SPEC §5 metrics.
+struct RunOutcome {
+  quadctl::SimulationResult<double> result;
+  quadctl::TrackingSummary<double> summary;
+};
+
+/// The CSV columns (SPEC §6 lists the first 17 as the minimum).
+inline const char* csv_header() {
+  return "t,x,y,z,x_d,y_d,z_d,phi,theta,psi,phi_d,theta_d,psi_d,u1,u2,u3,u4,error_m,"
+         "rotor1,rotor2,rotor3,rotor4,status";
+}
+
+namespace detail {
+
+template <class Sample>
+void write_csv_row(std::FILE* f, const Sample& s, const char* suffix) {
+  const quadctl::PaperState<double>& x = *s.state;
+  const quadctl::TrajectorySample<double>& r = *s.reference;
+  const quadctl::ControlOutput<double>& c = *s.control;
+  const double e = (x.position - r.position).norm();
+  std::fprintf(f,
+               "%.4f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+               "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u%s%s\n",
+               s.time, x.position.x(), x.position.y(), x.position.z(), r.position.x(),
+               r.position.y(), r.position.z(), x.euler.x(), x.euler.y(), x.euler.z(),
+               c.reference_euler.x(), c.reference_euler.y(), c.reference_euler.z(), c.input(0),
+               c.input(1), c.input(2), c.input(3), e, c.rotor_speed(0), c.rotor_speed(1),
+               c.rotor_speed(2), c.rotor_speed(3), static_cast<unsigned>(c.status.bits()),
+               suffix != nullptr ? "," : "", suffix != nullptr ? suffix : "");
+}
+
+template <class Controller, class Plant>
+RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
+                    const char* csv_suffix) {
+  const quadctl::QuadrotorParameters<double> params;
+  quadctl::ControllerConfig<double> config;
+  config.derivatives = opt.derivatives;
+  config.torque_mapping = opt.torque_mapping;
+  config.control_period = sc.dt;
+  Controller controller(params, config);
+  const Plant plant(params);
+  const auto circle = quadctl::AscendingCircle<double>::from_degrees(
+      sc.degrees, sc.duration, sc.radius, sc.climb_rate, sc.yaw_rate);
+  // SPEC §4: start at rest, level, at (0, 1, 0), yaw 0.
+  quadctl::PaperState<double> start;
+  start.position = quadctl::Vector3<double>(0.0, 1.0, 0.0);
+  typename Plant::State state = Plant::from_paper_state(start);
+  quadctl::SimulationConfig<double> timing;
+  timing.duration = sc.duration;
+  timing.control_period = sc.dt;
+  timing.substeps = sc.substeps;
+  quadctl::TrackingMetrics<double> metrics(sc.duration);
+  RunOutcome out;
+  out.result = quadctl::simulate(plant, controller, circle, state, timing, [&](const auto& s) {
+    metrics.add(s);
+    if (csv != nullptr) write_csv_row(csv, s, csv_suffix);
+    return true;
+  });
+  out.summary = metrics.summary();
+  return out;
+}
+
+}  // namespace detail
+
+/// Runs `sc` with `opt`; writes one CSV row per control period to `csv` when not null
+/// (the header is the caller's), with `csv_suffix` as an extra last column when not null.
+inline RunOutcome run_scenario(const Scenario& sc, const RunOptions& opt, std::FILE* csv = nullptr,
+                               const char* csv_suffix = nullptr) {
+  using quadctl::PaperModel;
+  using quadctl::RigidBodyModel;
+  using St = quadctl::StateTransformationController<double>;
+  using Saa = quadctl::SmallAnglePdController<double>;
+  const bool st = opt.controller == ControllerKind::kStateTransformation;
+  if (opt.model == ModelKind::kPaper) {
+    return st ? detail::run_with<St, PaperModel<double>>(sc, opt, csv, csv_suffix)
+              : detail::run_with<Saa, PaperModel<double>>(sc, opt, csv, csv_suffix);
+  }
+  return st ? detail::run_with<St, RigidBodyModel<double>>(sc, opt, csv, csv_suffix)
+            : detail::run_with<Saa, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
+}
+
+/// The §5 metrics as "key": value pairs (no braces), for JSON objects.
+inline std::string metrics_json_fields(const quadctl::TrackingSummary<double>& m) {
+  char buf[640];
+  std::snprintf(buf, sizeof buf,
+                "\"rms_error_m\": %.9g, \"steady_rms_error_m\": %.9g, \"max_error_m\": %.9g, "
+                "\"final_error_m\": %.9g, \"max_ref_tilt_deg\": %.9g, \"max_tilt_deg\": %.9g, "
+                "\"max_thrust_N\": %.9g, \"min_thrust_N\": %.9g, \"saturated_steps\": %lld",
+                m.rms_error_m, m.steady_rms_error_m, m.max_error_m, m.final_error_m,
+                m.max_ref_tilt_deg, m.max_tilt_deg, m.max_thrust_N, m.min_thrust_N,
+                static_cast<long long>(m.saturated_steps));
+  return buf;
+}
+
+/// One JSON object: the controller, the scenario's parameters, the options and the metrics.
+inline std::string summary_json(const Scenario& sc, const RunOptions& opt, const RunOutcome& r) {
+  char head[768];
+  std::snprintf(head, sizeof head,
+                "{\"controller\": \"%s\", \"model\": \"%s\", \"derivatives\": \"%s\", "
+                "\"torque_mapping\": \"%s\", \"degrees\": %.9g, \"duration\": %.9g, "
+                "\"radius\": %.9g, \"climb_rate\": %.9g, \"yaw_rate\": %.9g, \"dt\": %.9g, "
+                "\"substeps\": %d, \"periods\": %lld, \"status\": \"%s\", ",
+                to_string(opt.controller), to_string(opt.model), to_string(opt.derivatives),
+                to_string(opt.torque_mapping), sc.degrees, sc.duration, sc.radius, sc.climb_rate,
+                sc.yaw_rate, sc.dt, sc.substeps, static_cast<long long>(r.result.periods_run),
+                quadctl::to_string(r.result.status));
+  return std::string(head) + metrics_json_fields(r.summary) + "}";
+}
+
+/// Markdown table header of the §5 metrics (first column: `label_name`).
+inline std::string markdown_header(const char* label_name) {
+  return std::string("| ") + label_name +
+         " | rms_error_m | steady_rms_error_m | max_error_m | final_error_m | "
+         "max_ref_tilt_deg | max_tilt_deg | max_thrust_N | min_thrust_N | saturated_steps |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
+}
+
+/// One Markdown table row of the §5 metrics.
+inline std::string markdown_row(const std::string& label,
+                                const quadctl::TrackingSummary<double>& m) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "| %s | %.6f | %.6f | %.4f | %.6f | %.2f | %.2f | %.3f | %.3f | %lld |\n",
+                label.c_str(), m.rms_error_m, m.steady_rms_error_m, m.max_error_m, m.final_error_m,
+                m.max_ref_tilt_deg, m.max_tilt_deg, m.max_thrust_N, m.min_thrust_N,
+                static_cast<long long>(m.saturated_steps));
+  return buf;
+}
+
+}  // namespace quadctl_examples

@@ -1,0 +1,11 @@
+# Contract tests of the circle_tracking binary (SPEC §6): flags, CSV, summary, exit codes.
+if(NOT TARGET circle_tracking)
+  message(STATUS "quadctl: examples are off; circle_tracking CLI tests skipped")
+  return()
+endif()
+add_executable(quadctl_cli_tests test_circle_tracking_cli.cpp)
+target_link_libraries(quadctl_cli_tests PRIVATE quadctl_warnings GTest::gtest_main)
+target_compile_definitions(quadctl_cli_tests
+                           PRIVATE QUADCTL_CIRCLE_TRACKING="$<TARGET_FILE:circle_tracking>")
+add_dependencies(quadctl_cli_tests circle_tracking)
+gtest_discover_tests(quadctl_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
