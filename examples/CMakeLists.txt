@@ -20,3 +20,6 @@ add_custom_target(
   DEPENDS paper_comparison circle_tracking
   USES_TERMINAL
   COMMENT "Running the circle-tracking comparison into ${QUADCTL_DEMO_DIR}")
+
+add_executable(one_step_example one_step_example.cpp)
+target_link_libraries(one_step_example PRIVATE quadctl::quadctl quadctl_warnings)

@@ -227,8 +227,8 @@ int main(int argc, char** argv) {
   std::snprintf(
       buf, sizeof buf,
       "\nThe paper's claims, checked:\n\n"
-      "- circle720, \"no significant difference\": steady RMS %.2f mm (state transformation) "
-      "and %.2f mm (SAA), both below 10 mm.\n"
+      "- circle720, \"no significant difference\": steady RMS %.3f mm (state transformation) "
+      "and %.3f mm (SAA), both below 10 mm.\n"
       "- circle2160: the SAA's steady RMS error is %.0f times the state transformation's "
       "(%.2f mm vs %.3f mm).\n"
       "- Same reference-angle range and thrust (the paper's gain rule): peak reference "

@@ -9,3 +9,9 @@ target_compile_definitions(quadctl_cli_tests
                            PRIVATE QUADCTL_CIRCLE_TRACKING="$<TARGET_FILE:circle_tracking>")
 add_dependencies(quadctl_cli_tests circle_tracking)
 gtest_discover_tests(quadctl_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+
+# The README's examples must keep running.
+add_test(NAME example_one_step COMMAND one_step_example)
+add_test(NAME example_closed_loop COMMAND closed_loop_example)
+set_tests_properties(example_one_step example_closed_loop PROPERTIES LABELS cli)
+set_tests_properties(example_closed_loop PROPERTIES PASS_REGULAR_EXPRESSION "steady RMS error: 0\\.[0-9]+ mm")

@@ -55,6 +55,9 @@ struct ControlOutput {
   Status status;
 };
 
+using ControlOutputd = ControlOutput<double>;
+using ControlOutputf = ControlOutput<float>;
+
 /// Cascade controller for a position law (StateTransformationLaw or SmallAngleLaw).
 /// Holds only fixed-size state (the command filter and the last Ωr); no allocation.
 template <class Scalar, class PositionLaw>
