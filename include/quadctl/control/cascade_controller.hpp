@@ -74,7 +74,11 @@ class CascadeController {
         filter_(is_positive_finite(config.filter_natural_frequency)
                     ? config.filter_natural_frequency
                     : Scalar(1),
-                is_positive_finite(config.control_period) ? config.control_period : Scalar(1)) {}
+                is_positive_finite(config.control_period) ? config.control_period : Scalar(1)),
+        model_coeff_(params),
+        rotor_coeff_(params),
+        inertia_(params.inertia_xx, params.inertia_yy, params.inertia_zz),
+        tan_max_tilt_(std::tan(config.limits.max_reference_tilt)) {}
 
   /// Result of validating the parameters, then the configuration. A step with an invalid
   /// one returns kInvalidConfiguration and zero rotor speeds.
@@ -94,17 +98,26 @@ class CascadeController {
   /// One control step. Always finite output; see ControlOutput::status.
   Status step(const PaperState<Scalar>& x, const TrajectorySample<Scalar>& ref,
               Output& out) noexcept {
-    out = Output{};
     if (!params_check_.ok || !config_check_.ok) {
+      out = Output{};
       out.status.set(StatusFlag::kInvalidConfiguration);
       return out.status;
     }
     if (!x.is_finite() || !ref.is_finite()) {
+      out = Output{};
       out.status.set(x.is_finite() ? StatusFlag::kNonFiniteReference : StatusFlag::kNonFiniteState);
       return fallback(out);
     }
+    // compute() writes every field of out, so only the status needs resetting (no zero-fill
+    // of the whole output in the per-step path).
+    out.status = Status{};
     compute(x, ref, out);
     if (!output_finite(out)) {
+      // A non-finite intermediate must not poison the command filter for the next steps:
+      // it then restarts at rest on the next valid reference.
+      if (!all_finite(filter_.value()) || !all_finite(filter_.rate()) ||
+          !all_finite(filter_.accel()))
+        filter_.clear();
       const Status kept = out.status;
       out = Output{};
       out.status = kept;
@@ -151,7 +164,8 @@ class CascadeController {
     const Scalar u1 = PositionLaw::thrust(params_.mass, collective, tilt_cosine);
 
     // Yaw first: its commanded acceleration is the model-predicted ψ̈ for the transformation.
-    const Vector3<Scalar> f_drift = paper_model_drift(params_, x.euler_rate, last_omega_r_);
+    const Vector3<Scalar> f_drift =
+        detail::paper_model_drift(model_coeff_, x.euler_rate, last_omega_r_);
     const Scalar e11 = wrap_angle(x.euler.z() - ref.yaw);
     const Scalar de11 = x.euler_rate.z() - ref.yaw_rate;
     const BacksteppingTerms<Scalar> yaw =
@@ -166,7 +180,7 @@ class CascadeController {
         PositionLaw::horizontal_command(config_, e3, de3, ref_acc);
     // Its derivatives: ë3 from the model-predicted acceleration R e_z u1/m (eq. (15)).
     const Vector2<Scalar> predicted_acc =
-        thrust_direction(trig).template head<2>() * (u1 / params_.mass);
+        thrust_direction(trig).template head<2>() * (u1 * model_coeff_.inv_mass);
     const Vector2<Scalar> pd = PositionLaw::pd_gains(config_);
     const CommandDerivatives<Scalar, Vector2<Scalar>> dpos = pd_command_derivatives(
         pd.x(), pd.y(), de3, Vector2<Scalar>(predicted_acc - ref_acc),
@@ -174,8 +188,10 @@ class CascadeController {
     const Jet<Vector2<Scalar>> a_jet{pos.command, dpos.rate, dpos.accel};
 
     // Reference roll and pitch, eq. (25) (or SAA), then their derivatives per the option.
+    // sin ψ, cos ψ of the state's yaw are those of trig; tan(max tilt) is per configuration.
     const ReferenceAttitude<Scalar> ra =
-        PositionLaw::reference(a_jet, col, yaw_jet, params_.gravity, lim.max_reference_tilt);
+        PositionLaw::reference(a_jet, col, yaw_jet, trig.sy, trig.cy, params_.gravity,
+                               lim.max_reference_tilt, tan_max_tilt_);
     out.status.merge(ra.status);
     Vector3<Scalar> ref_euler(ra.angle.x(), ra.angle.y(), ref.yaw);
     Vector3<Scalar> ref_rate(ra.rate.x(), ra.rate.y(), ref.yaw_rate);
@@ -202,12 +218,12 @@ class CascadeController {
     if (config_.torque_mapping == TorqueMapping::kRigidBody) {
       torque = torques_for_rigid_body(params_, trig, x.euler_rate, last_omega_r_, att.euler_accel);
     } else {
-      const Vector3<Scalar> inertia(params_.inertia_xx, params_.inertia_yy, params_.inertia_zz);
-      torque = inertia.cwiseProduct(att.euler_accel - f_drift);
+      torque = inertia_.cwiseProduct(att.euler_accel - f_drift);
     }
 
     out.requested_input = Vector4<Scalar>(u1, torque.x(), torque.y(), torque.z());
-    const RotorCommand<Scalar> rotors = input_to_rotor_speeds(params_, out.requested_input);
+    const RotorCommand<Scalar> rotors =
+        detail::input_to_rotor_speeds(params_, rotor_coeff_, out.requested_input);
     out.status.merge(rotors.status);
     out.input = rotors.achieved.u;
     out.rotor_speed = rotors.speed;
@@ -237,11 +253,16 @@ class CascadeController {
   }
 
   static bool output_finite(const Output& o) noexcept {
-    return all_finite(o.input) && all_finite(o.requested_input) && all_finite(o.rotor_speed) &&
-           std::isfinite(o.omega_r) && all_finite(o.reference_euler) &&
-           all_finite(o.reference_euler_rate) && all_finite(o.reference_euler_accel) &&
-           all_finite(o.errors) && all_finite(o.commanded_accel) &&
-           std::isfinite(o.collective_accel) && !o.status.has(StatusFlag::kNonFiniteCommand);
+    // One comparison for every field (finite_probe sums x·0: 0 if all finite, else NaN).
+    const Scalar zero(0);
+    const Scalar probe =
+        (o.input.array() * zero + o.requested_input.array() * zero + o.rotor_speed.array() * zero)
+            .sum() +
+        (o.reference_euler.array() * zero + o.reference_euler_rate.array() * zero +
+         o.reference_euler_accel.array() * zero + o.commanded_accel.array() * zero)
+            .sum() +
+        finite_probe(o.errors) + (o.omega_r * zero + o.collective_accel * zero);
+    return probe == zero && !o.status.has(StatusFlag::kNonFiniteCommand);
   }
 
   QuadrotorParameters<Scalar> params_;
@@ -249,6 +270,11 @@ class CascadeController {
   Validation params_check_;
   Validation config_check_;
   CommandFilter<Scalar, 2> filter_;
+  // Per-configuration constants hoisted out of the per-step path (no division, no tan).
+  detail::PaperModelCoefficients<Scalar> model_coeff_;
+  detail::RotorMapCoefficients<Scalar> rotor_coeff_;
+  Vector3<Scalar> inertia_;  ///< (I_xx, I_yy, I_zz)
+  Scalar tan_max_tilt_;      ///< tan(limits.max_reference_tilt)
   Scalar last_omega_r_ = Scalar(0);
 };
 

@@ -38,6 +38,15 @@ struct StateTransformationLaw {
                                              Scalar /*gravity*/, Scalar max_tilt) noexcept {
     return state_transformation_reference(a, collective, yaw, max_tilt);
   }
+  /// The same with sin ψ, cos ψ and tan(max_tilt) precomputed (the cascade's per-step path).
+  template <class Scalar>
+  static ReferenceAttitude<Scalar> reference(const Jet<Vector2<Scalar>>& a,
+                                             const Jet<Scalar>& collective, const Jet<Scalar>& yaw,
+                                             Scalar sin_yaw, Scalar cos_yaw, Scalar /*gravity*/,
+                                             Scalar /*max_tilt*/, Scalar tan_max_tilt) noexcept {
+    return detail::state_transformation_reference(a, collective, yaw, sin_yaw, cos_yaw,
+                                                  tan_max_tilt);
+  }
   /// u1 = m ũ1 / (cφ cθ), eq. (11) with eq. (14), cφ cθ bounded below by the guard.
   template <class Scalar>
   static Scalar thrust(Scalar mass, Scalar collective, Scalar tilt_cosine) noexcept {
@@ -68,6 +77,15 @@ struct SmallAngleLaw {
                                              const Jet<Scalar>& yaw, Scalar gravity,
                                              Scalar max_tilt) noexcept {
     return small_angle_reference(a, yaw, gravity, max_tilt);
+  }
+  /// The same with sin ψ and cos ψ precomputed (the cascade's per-step path).
+  template <class Scalar>
+  static ReferenceAttitude<Scalar> reference(const Jet<Vector2<Scalar>>& a,
+                                             const Jet<Scalar>& /*collective*/,
+                                             const Jet<Scalar>& yaw, Scalar sin_yaw, Scalar cos_yaw,
+                                             Scalar gravity, Scalar max_tilt,
+                                             Scalar /*tan_max_tilt*/) noexcept {
+    return detail::small_angle_reference(a, yaw, sin_yaw, cos_yaw, gravity, max_tilt);
   }
   /// u1 = m (g + a_z): cos φ cos θ ≈ 1.
   template <class Scalar>

@@ -13,6 +13,8 @@
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/status.hpp"
 
+#include <limits>
+
 namespace quadctl {
 
 /// A quantity with its first and second time derivatives.
@@ -41,22 +43,38 @@ namespace detail {
 /// h = M(ψ) a and its first two derivatives, for a(t) and ψ(t) given as jets.
 /// With M' = dM/dψ = [[−sψ, cψ], [cψ, sψ]] and M'' = −M:
 /// ḣ = M ȧ + ψ̇ M' a,  ḧ = M ä + 2ψ̇ M' ȧ + ψ̈ M' a − ψ̇² M a.
+/// s = sin ψ and c = cos ψ are given: the controller has them already (one sin/cos per step).
+template <class Scalar>
+Jet<Vector2<Scalar>> rotate_by_yaw(const Jet<Vector2<Scalar>>& a, const Jet<Scalar>& yaw, Scalar s,
+                                   Scalar c) noexcept {
+  // Written out per coefficient (M a = (c a_x + s a_y, s a_x − c a_y),
+  // M' a = (−s a_x + c a_y, c a_x + s a_y)): the same operations in the same order as the 2×2
+  // products, without building the matrices.
+  const Scalar ax = a.value.x(), ay = a.value.y();
+  const Scalar rx = a.rate.x(), ry = a.rate.y();
+  const Scalar ma_x = c * ax + s * ay;
+  const Scalar ma_y = s * ax - c * ay;
+  const Scalar dma_x = -s * ax + c * ay;
+  const Scalar dma_y = c * ax + s * ay;
+  const Scalar dmr_x = -s * rx + c * ry;
+  const Scalar dmr_y = c * rx + s * ry;
+  const Scalar two_rate = Scalar(2) * yaw.rate;
+  const Scalar rate2 = yaw.rate * yaw.rate;
+  Jet<Vector2<Scalar>> h;
+  h.value = Vector2<Scalar>(ma_x, ma_y);
+  h.rate =
+      Vector2<Scalar>((c * rx + s * ry) + yaw.rate * dma_x, (s * rx - c * ry) + yaw.rate * dma_y);
+  h.accel = Vector2<Scalar>(
+      (((c * a.accel.x() + s * a.accel.y()) + two_rate * dmr_x) + yaw.accel * dma_x) - rate2 * ma_x,
+      (((s * a.accel.x() - c * a.accel.y()) + two_rate * dmr_y) + yaw.accel * dma_y) -
+          rate2 * ma_y);
+  return h;
+}
+
 template <class Scalar>
 Jet<Vector2<Scalar>> rotate_by_yaw(const Jet<Vector2<Scalar>>& a, const Jet<Scalar>& yaw) noexcept {
-  const Scalar s = std::sin(yaw.value);
-  const Scalar c = std::cos(yaw.value);
-  Matrix2<Scalar> m;
-  m << c, s, s, -c;
-  Matrix2<Scalar> dm;
-  dm << -s, c, c, s;
-  const Vector2<Scalar> ma = m * a.value;
-  const Vector2<Scalar> dma = dm * a.value;
-  Jet<Vector2<Scalar>> h;
-  h.value = ma;
-  h.rate = m * a.rate + yaw.rate * dma;
-  h.accel = m * a.accel + Scalar(2) * yaw.rate * (dm * a.rate) + yaw.accel * dma -
-            yaw.rate * yaw.rate * ma;
-  return h;
+  const SinCos<Scalar> sc(yaw.value);
+  return rotate_by_yaw(a, yaw, sc.s, sc.c);
 }
 
 /// f = atan(x) with its derivatives for a jet x.
@@ -65,18 +83,80 @@ Jet<Scalar> atan_jet(const Jet<Scalar>& x) noexcept {
   const Scalar d = Scalar(1) / (Scalar(1) + x.value * x.value);
   const Scalar rate = x.rate * d;
   const Scalar accel = x.accel * d - Scalar(2) * x.value * x.rate * rate * d;
-  return {std::atan(x.value), rate, accel};
+  return {detail::arctan(x.value), rate, accel};
 }
 
 /// Scales the horizontal acceleration so that |a_h| ≤ limit; true when it acted.
+/// The squared norm decides (no hypot, no square root in the usual case, where the limit does
+/// not act); hypot only where the squares would overflow.
 template <class Scalar>
 bool limit_norm(Vector2<Scalar>& a, Scalar limit) noexcept {
-  const Scalar norm = std::hypot(a.x(), a.y());
+  const Scalar norm2 = a.x() * a.x() + a.y() * a.y();
+  const Scalar limit2 = limit * limit;
+  Scalar norm;
+  // (The squares decide only while limit² is a normal number: once both underflow to 0 the
+  // comparison would say "within the limit" for any tiny a.)
+  if (std::isfinite(norm2) && std::isfinite(limit2) &&
+      limit2 >= std::numeric_limits<Scalar>::min()) {
+    if (!(norm2 > limit2)) return false;
+    norm = std::sqrt(norm2);
+  } else {
+    norm = std::hypot(a.x(), a.y());
+  }
   if (norm > limit) {
-    a *= limit / norm;
+    // Normalise first: limit / norm can underflow to a subnormal and lose every digit.
+    a = (a / norm) * limit;
     return true;
   }
   return false;
+}
+
+/// quadctl::state_transformation_reference with sin ψ, cos ψ and tan(max_tilt) given, so that
+/// the controller computes each once (per step, and per configuration).
+template <class Scalar>
+ReferenceAttitude<Scalar> state_transformation_reference(Jet<Vector2<Scalar>> a,
+                                                         const Jet<Scalar>& collective,
+                                                         const Jet<Scalar>& yaw, Scalar sin_yaw,
+                                                         Scalar cos_yaw,
+                                                         Scalar tan_max_tilt) noexcept {
+  ReferenceAttitude<Scalar> out;
+  const Scalar u = collective.value;
+  if (detail::limit_norm(a.value, u * tan_max_tilt)) {
+    out.status.set(StatusFlag::kReferenceTiltLimited);
+    a.rate.setZero();
+    a.accel.setZero();
+  }
+  out.horizontal_accel = a.value;
+  const bool limited = out.status.has(StatusFlag::kReferenceTiltLimited);
+  const Jet<Vector2<Scalar>> h = detail::rotate_by_yaw(a, yaw, sin_yaw, cos_yaw);
+  // u_p = h / ũ1 and derivatives: ẋ = (ḣ − x U̇)/U, ẍ = (ḧ − 2 ẋ U̇ − x Ü)/U.
+  // Written per coefficient (the same operations as the vector form, no temporaries).
+  const Scalar inv_u = Scalar(1) / u;
+  const Scalar cu1 = collective.rate;
+  const Scalar cu2 = collective.accel;
+  const Scalar p = h.value.x() * inv_u;
+  const Scalar q = h.value.y() * inv_u;
+  Scalar dp = (h.rate.x() - p * cu1) * inv_u;
+  Scalar dq = (h.rate.y() - q * cu1) * inv_u;
+  Scalar ddp = ((h.accel.x() - (Scalar(2) * dp) * cu1) - p * cu2) * inv_u;
+  Scalar ddq = ((h.accel.y() - (Scalar(2) * dq) * cu1) - q * cu2) * inv_u;
+  if (limited) {
+    dp = dq = ddp = ddq = Scalar(0);
+  }
+  // θ_d = atan(u11), eq. (25).
+  const Jet<Scalar> pitch = detail::atan_jet(Jet<Scalar>{p, dp, ddp});
+  // φ_d = atan(u22 cos θ_d) with cos θ_d = w = (1 + u11²)^(−1/2), eq. (25):
+  // ẇ = −u11 u̇11 w³, ẅ = −(u̇11² + u11 ü11) w³ + 3 u11² u̇11² w⁵.
+  const Scalar w = Scalar(1) / std::sqrt(Scalar(1) + p * p);
+  const Scalar w3 = w * w * w;
+  const Scalar dw = -p * dp * w3;
+  const Scalar ddw = -(dp * dp + p * ddp) * w3 + Scalar(3) * p * p * dp * dp * w3 * w * w;
+  const Jet<Scalar> s{q * w, dq * w + q * dw, ddq * w + Scalar(2) * dq * dw + q * ddw};
+  const Jet<Scalar> roll = detail::atan_jet(s);
+  out.angle = Vector2<Scalar>(roll.value, pitch.value);
+  out.rate = Vector2<Scalar>(roll.rate, pitch.rate);
+  out.accel = Vector2<Scalar>(roll.accel, pitch.accel);
+  return out;
 }
 
 }  // namespace detail
@@ -95,54 +175,17 @@ ReferenceAttitude<Scalar> state_transformation_reference(Jet<Vector2<Scalar>> a,
                                                          const Jet<Scalar>& collective,
                                                          const Jet<Scalar>& yaw,
                                                          Scalar max_tilt) noexcept {
-  ReferenceAttitude<Scalar> out;
-  const Scalar u = collective.value;
-  if (detail::limit_norm(a.value, u * std::tan(max_tilt))) {
-    out.status.set(StatusFlag::kReferenceTiltLimited);
-    a.rate.setZero();
-    a.accel.setZero();
-  }
-  out.horizontal_accel = a.value;
-  const Jet<Vector2<Scalar>> h = detail::rotate_by_yaw(a, yaw);
-  // u_p = h / ũ1 and derivatives: ẋ = (ḣ − x U̇)/U, ẍ = (ḧ − 2 ẋ U̇ − x Ü)/U.
-  const Scalar inv_u = Scalar(1) / u;
-  Jet<Vector2<Scalar>> up;
-  up.value = h.value * inv_u;
-  up.rate = (h.rate - up.value * collective.rate) * inv_u;
-  up.accel =
-      (h.accel - Scalar(2) * up.rate * collective.rate - up.value * collective.accel) * inv_u;
-  if (out.status.has(StatusFlag::kReferenceTiltLimited)) {
-    up.rate.setZero();
-    up.accel.setZero();
-  }
-  // θ_d = atan(u11), eq. (25).
-  const Jet<Scalar> pitch = detail::atan_jet(Jet<Scalar>{up.value.x(), up.rate.x(), up.accel.x()});
-  // φ_d = atan(u22 cos θ_d) with cos θ_d = w = (1 + u11²)^(−1/2), eq. (25):
-  // ẇ = −u11 u̇11 w³, ẅ = −(u̇11² + u11 ü11) w³ + 3 u11² u̇11² w⁵.
-  const Scalar p = up.value.x();
-  const Scalar dp = up.rate.x();
-  const Scalar ddp = up.accel.x();
-  const Scalar w = Scalar(1) / std::sqrt(Scalar(1) + p * p);
-  const Scalar w3 = w * w * w;
-  const Scalar dw = -p * dp * w3;
-  const Scalar ddw = -(dp * dp + p * ddp) * w3 + Scalar(3) * p * p * dp * dp * w3 * w * w;
-  const Scalar q = up.value.y();
-  const Scalar dq = up.rate.y();
-  const Scalar ddq = up.accel.y();
-  const Jet<Scalar> s{q * w, dq * w + q * dw, ddq * w + Scalar(2) * dq * dw + q * ddw};
-  const Jet<Scalar> roll = detail::atan_jet(s);
-  out.angle = Vector2<Scalar>(roll.value, pitch.value);
-  out.rate = Vector2<Scalar>(roll.rate, pitch.rate);
-  out.accel = Vector2<Scalar>(roll.accel, pitch.accel);
-  return out;
+  const SinCos<Scalar> sc(yaw.value);
+  return detail::state_transformation_reference(a, collective, yaw, sc.s, sc.c, std::tan(max_tilt));
 }
 
-/// Small-angle assumption (SAA, SPEC §3): θ_d = (a_x cψ + a_y sψ)/g,
-/// φ_d = (a_x sψ − a_y cψ)/g, i.e. (θ_d, φ_d) = M(ψ) a / g; derivatives by the same linear map.
-/// The tilt limit bounds |a|/g, hence both |φ_d| and |θ_d|.
+namespace detail {
+
+/// quadctl::small_angle_reference with sin ψ and cos ψ given.
 template <class Scalar>
 ReferenceAttitude<Scalar> small_angle_reference(Jet<Vector2<Scalar>> a, const Jet<Scalar>& yaw,
-                                                Scalar gravity, Scalar max_tilt) noexcept {
+                                                Scalar sin_yaw, Scalar cos_yaw, Scalar gravity,
+                                                Scalar max_tilt) noexcept {
   ReferenceAttitude<Scalar> out;
   if (detail::limit_norm(a.value, gravity * max_tilt)) {
     out.status.set(StatusFlag::kReferenceTiltLimited);
@@ -150,7 +193,7 @@ ReferenceAttitude<Scalar> small_angle_reference(Jet<Vector2<Scalar>> a, const Je
     a.accel.setZero();
   }
   out.horizontal_accel = a.value;
-  const Jet<Vector2<Scalar>> h = detail::rotate_by_yaw(a, yaw);
+  const Jet<Vector2<Scalar>> h = detail::rotate_by_yaw(a, yaw, sin_yaw, cos_yaw);
   const Scalar inv_g = Scalar(1) / gravity;
   out.angle = Vector2<Scalar>(h.value.y(), h.value.x()) * inv_g;
   if (!out.status.has(StatusFlag::kReferenceTiltLimited)) {
@@ -158,6 +201,18 @@ ReferenceAttitude<Scalar> small_angle_reference(Jet<Vector2<Scalar>> a, const Je
     out.accel = Vector2<Scalar>(h.accel.y(), h.accel.x()) * inv_g;
   }
   return out;
+}
+
+}  // namespace detail
+
+/// Small-angle assumption (SAA, SPEC §3): θ_d = (a_x cψ + a_y sψ)/g,
+/// φ_d = (a_x sψ − a_y cψ)/g, i.e. (θ_d, φ_d) = M(ψ) a / g; derivatives by the same linear map.
+/// The tilt limit bounds |a|/g, hence both |φ_d| and |θ_d|.
+template <class Scalar>
+ReferenceAttitude<Scalar> small_angle_reference(Jet<Vector2<Scalar>> a, const Jet<Scalar>& yaw,
+                                                Scalar gravity, Scalar max_tilt) noexcept {
+  const SinCos<Scalar> sc(yaw.value);
+  return detail::small_angle_reference(a, yaw, sc.s, sc.c, gravity, max_tilt);
 }
 
 }  // namespace quadctl

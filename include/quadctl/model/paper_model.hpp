@@ -28,11 +28,51 @@ Vector3<Scalar> paper_model_drift(const QuadrotorParameters<Scalar>& p,
   const Scalar dp = euler_rate.y();
   const Scalar dy = euler_rate.z();
   const Scalar jw = p.rotor_inertia * omega_r;
-  return Vector3<Scalar>(
-      dp * dy * (p.inertia_yy - p.inertia_zz) / p.inertia_xx - jw * dp / p.inertia_xx,
-      dr * dy * (p.inertia_zz - p.inertia_xx) / p.inertia_yy + jw * dr / p.inertia_yy,
-      dr * dp * (p.inertia_xx - p.inertia_yy) / p.inertia_zz);
+  // The same arithmetic as detail::paper_model_drift with PaperModelCoefficients (below), so
+  // that the models and the controllers agree to the last bit.
+  return Vector3<Scalar>(dp * dy * ((p.inertia_yy - p.inertia_zz) / p.inertia_xx) -
+                             jw * dp * (Scalar(1) / p.inertia_xx),
+                         dr * dy * ((p.inertia_zz - p.inertia_xx) / p.inertia_yy) +
+                             jw * dr * (Scalar(1) / p.inertia_yy),
+                         dr * dp * ((p.inertia_xx - p.inertia_yy) / p.inertia_zz));
 }
+
+namespace detail {
+
+/// The constants of eq. (3) for one parameter set, computed once so that the per-step path
+/// has no division: 1/m, 1/I_ii and the coupling factors (I_yy − I_zz)/I_xx, ...
+template <class Scalar>
+struct PaperModelCoefficients {
+  Scalar inv_mass;
+  Scalar gravity;
+  Scalar rotor_inertia;
+  Vector3<Scalar> inv_inertia;  ///< (1/I_xx, 1/I_yy, 1/I_zz)
+  Vector3<Scalar> coupling;  ///< ((I_yy − I_zz)/I_xx, (I_zz − I_xx)/I_yy, (I_xx − I_yy)/I_zz)
+
+  explicit PaperModelCoefficients(const QuadrotorParameters<Scalar>& p) noexcept
+      : inv_mass(Scalar(1) / p.mass),
+        gravity(p.gravity),
+        rotor_inertia(p.rotor_inertia),
+        inv_inertia(Scalar(1) / p.inertia_xx, Scalar(1) / p.inertia_yy, Scalar(1) / p.inertia_zz),
+        coupling((p.inertia_yy - p.inertia_zz) / p.inertia_xx,
+                 (p.inertia_zz - p.inertia_xx) / p.inertia_yy,
+                 (p.inertia_xx - p.inertia_yy) / p.inertia_zz) {}
+};
+
+/// paper_model_drift with the divisions hoisted into the coefficients (same terms).
+template <class Scalar>
+Vector3<Scalar> paper_model_drift(const PaperModelCoefficients<Scalar>& c,
+                                  const Vector3<Scalar>& euler_rate, Scalar omega_r) noexcept {
+  const Scalar dr = euler_rate.x();
+  const Scalar dp = euler_rate.y();
+  const Scalar dy = euler_rate.z();
+  const Scalar jw = c.rotor_inertia * omega_r;
+  return Vector3<Scalar>(dp * dy * c.coupling.x() - jw * dp * c.inv_inertia.x(),
+                         dr * dy * c.coupling.y() + jw * dr * c.inv_inertia.y(),
+                         dr * dp * c.coupling.z());
+}
+
+}  // namespace detail
 
 /// The paper's model, eq. (3). State: PaperState.
 template <class Scalar>
@@ -40,7 +80,8 @@ class PaperModel {
  public:
   using State = PaperState<Scalar>;
 
-  explicit PaperModel(const QuadrotorParameters<Scalar>& params) noexcept : params_(params) {}
+  explicit PaperModel(const QuadrotorParameters<Scalar>& params) noexcept
+      : params_(params), coeff_(params) {}
 
   const QuadrotorParameters<Scalar>& parameters() const noexcept { return params_; }
 
@@ -50,12 +91,11 @@ class PaperModel {
     const EulerTrig<Scalar> trig(x.euler);
     State dx;
     dx.position = x.velocity;
-    dx.velocity = thrust_direction(trig) * (in.u(0) / params_.mass);
-    dx.velocity.z() -= params_.gravity;
+    dx.velocity = thrust_direction(trig) * (in.u(0) * coeff_.inv_mass);
+    dx.velocity.z() -= coeff_.gravity;
     dx.euler = x.euler_rate;
-    const Vector3<Scalar> f = paper_model_drift(params_, x.euler_rate, in.omega_r);
-    dx.euler_rate = f + Vector3<Scalar>(in.u(1) / params_.inertia_xx, in.u(2) / params_.inertia_yy,
-                                        in.u(3) / params_.inertia_zz);
+    dx.euler_rate = detail::paper_model_drift(coeff_, x.euler_rate, in.omega_r) +
+                    Vector3<Scalar>(in.u.template tail<3>().cwiseProduct(coeff_.inv_inertia));
     return dx;
   }
 
@@ -70,6 +110,7 @@ class PaperModel {
 
  private:
   QuadrotorParameters<Scalar> params_;
+  detail::PaperModelCoefficients<Scalar> coeff_;
 };
 
 using PaperModeld = PaperModel<double>;

@@ -20,8 +20,11 @@ struct PaperState {
 
   /// True when no coefficient is NaN or Inf.
   bool is_finite() const noexcept {
-    return all_finite(position) && all_finite(velocity) && all_finite(euler) &&
-           all_finite(euler_rate);
+    // One reduction over the four vectors (see finite_probe): checked every step.
+    const Scalar zero(0);
+    return (position.array() * zero + velocity.array() * zero + euler.array() * zero +
+            euler_rate.array() * zero)
+               .sum() == zero;
   }
   friend PaperState operator+(const PaperState& a, const PaperState& b) noexcept {
     return {a.position + b.position, a.velocity + b.velocity, a.euler + b.euler,

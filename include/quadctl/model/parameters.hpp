@@ -94,6 +94,21 @@ Validation validate(const QuadrotorParameters<Scalar>& p) noexcept {
     return Validation::fail("max_rotor_speed", "must be positive and finite");
   if (!(p.min_rotor_speed < p.max_rotor_speed))
     return Validation::fail("max_rotor_speed", "must exceed min_rotor_speed");
+  // The rotor map divides by 4 b, 2 l b and 4 d and works up to b, l b and d times
+  // max_rotor_speed^2: these must neither be subnormal (their reciprocals overflow) nor
+  // overflow (e.g. a denormal arm length, or 1e20 rad/s in float), or the output is not finite.
+  const Scalar normal = std::numeric_limits<Scalar>::min();
+  if (!(p.thrust_factor >= normal))
+    return Validation::fail("thrust_factor", "must not be subnormal");
+  if (!(p.drag_factor >= normal)) return Validation::fail("drag_factor", "must not be subnormal");
+  const Scalar lb = p.arm_length * p.thrust_factor;
+  if (!(lb >= normal))
+    return Validation::fail("arm_length", "arm_length * thrust_factor must not be subnormal");
+  const Scalar hi = p.max_rotor_speed * p.max_rotor_speed;
+  if (!is_finite(Scalar(4) * p.thrust_factor * hi) || !is_finite(Scalar(2) * lb * hi) ||
+      !is_finite(Scalar(4) * p.drag_factor * hi))
+    return Validation::fail("max_rotor_speed",
+                            "rotor-map range overflows (b, l b or d times max_rotor_speed^2)");
   const Scalar hover_thrust = p.mass * p.gravity;
   if (!(p.max_thrust() > hover_thrust))
     return Validation::fail("max_rotor_speed",

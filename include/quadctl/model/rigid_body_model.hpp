@@ -27,8 +27,11 @@ struct RigidBodyState {
   Vector3<Scalar> body_rate = Vector3<Scalar>::Zero();      ///< ω^B = (p, q, r) [rad/s]
 
   bool is_finite() const noexcept {
-    return all_finite(position) && all_finite(euler) && all_finite(body_velocity) &&
-           all_finite(body_rate);
+    // One reduction over the four vectors (see finite_probe): checked every step.
+    const Scalar zero(0);
+    return (position.array() * zero + euler.array() * zero + body_velocity.array() * zero +
+            body_rate.array() * zero)
+               .sum() == zero;
   }
   friend RigidBodyState operator+(const RigidBodyState& a, const RigidBodyState& b) noexcept {
     return {a.position + b.position, a.euler + b.euler, a.body_velocity + b.body_velocity,
@@ -77,7 +80,12 @@ class RigidBodyModel {
  public:
   using State = RigidBodyState<Scalar>;
 
-  explicit RigidBodyModel(const QuadrotorParameters<Scalar>& params) noexcept : params_(params) {}
+  explicit RigidBodyModel(const QuadrotorParameters<Scalar>& params) noexcept
+      : params_(params),
+        inertia_(params.inertia_xx, params.inertia_yy, params.inertia_zz),
+        inv_inertia_(Scalar(1) / params.inertia_xx, Scalar(1) / params.inertia_yy,
+                     Scalar(1) / params.inertia_zz),
+        inv_mass_(Scalar(1) / params.mass) {}
 
   const QuadrotorParameters<Scalar>& parameters() const noexcept { return params_; }
 
@@ -94,12 +102,11 @@ class RigidBodyModel {
     // Gravity in the body frame is Rᵀ(0, 0, −g): −g times the third row of R.
     const Vector3<Scalar> gravity_body = -params_.gravity * rot.row(2).transpose();
     dx.body_velocity = gravity_body - w.cross(v);
-    dx.body_velocity.z() += in.u(0) / params_.mass;
-    const Vector3<Scalar> inertia_diag(params_.inertia_xx, params_.inertia_yy, params_.inertia_zz);
-    Vector3<Scalar> momentum = inertia_diag.cwiseProduct(w);
+    dx.body_velocity.z() += in.u(0) * inv_mass_;
+    Vector3<Scalar> momentum = inertia_.cwiseProduct(w);
     momentum.z() += params_.rotor_inertia * in.omega_r;  // rotors' J Ωr e_z
-    const Vector3<Scalar> torque(in.u(1), in.u(2), in.u(3));
-    dx.body_rate = (torque - w.cross(momentum)).cwiseQuotient(inertia_diag);
+    const Vector3<Scalar> torque = in.u.template tail<3>();
+    dx.body_rate = (torque - w.cross(momentum)).cwiseProduct(inv_inertia_);
     return dx;
   }
 
@@ -118,6 +125,10 @@ class RigidBodyModel {
 
  private:
   QuadrotorParameters<Scalar> params_;
+  // Hoisted out of derivative(): no division in the per-step path.
+  Vector3<Scalar> inertia_;      ///< (I_xx, I_yy, I_zz)
+  Vector3<Scalar> inv_inertia_;  ///< (1/I_xx, 1/I_yy, 1/I_zz)
+  Scalar inv_mass_;              ///< 1/m
 };
 
 using RigidBodyModeld = RigidBodyModel<double>;

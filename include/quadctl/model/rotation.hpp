@@ -20,12 +20,12 @@ struct EulerTrig {
   Scalar sp, cp;  ///< sin θ, cos θ
   Scalar sy, cy;  ///< sin ψ, cos ψ
   explicit EulerTrig(const Vector3<Scalar>& euler) noexcept
-      : sr(std::sin(euler.x())),
-        cr(std::cos(euler.x())),
-        sp(std::sin(euler.y())),
-        cp(std::cos(euler.y())),
-        sy(std::sin(euler.z())),
-        cy(std::cos(euler.z())) {}
+      : sr(Scalar(0)), cr(Scalar(1)), sp(Scalar(0)), cp(Scalar(1)), sy(Scalar(0)), cy(Scalar(1)) {
+    // Inline kernel (core/math.hpp): no library call, no rounding-mode switch per angle.
+    detail::sin_cos(euler.x(), sr, cr);
+    detail::sin_cos(euler.y(), sp, cp);
+    detail::sin_cos(euler.z(), sy, cy);
+  }
 };
 
 /// Rotation body → world, R = Rz(ψ) Ry(θ) Rx(φ).
@@ -58,11 +58,12 @@ Vector3<Scalar> thrust_direction(const EulerTrig<Scalar>& t) noexcept {
 /// @note See Eq. (1).
 template <class Scalar>
 Matrix3<Scalar> euler_rate_matrix(const EulerTrig<Scalar>& t) noexcept {
-  const Scalar tp = t.sp / t.cp;
+  const Scalar sec = Scalar(1) / t.cp;  // one division instead of three
+  const Scalar tp = t.sp * sec;
   Matrix3<Scalar> m;
   m << Scalar(1), t.sr * tp, t.cr * tp,  //
       Scalar(0), t.cr, -t.sr,            //
-      Scalar(0), t.sr / t.cp, t.cr / t.cp;
+      Scalar(0), t.sr * sec, t.cr * sec;
   return m;
 }
 

@@ -19,6 +19,7 @@
 #include "quadctl/model/parameters.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace quadctl {
 
@@ -64,18 +65,35 @@ struct RotorCommand {
   Status status;
 };
 
-/// (u1..u4) → rotor speeds, with rotor-speed limits.
-///
-/// Saturation priority (documented contract): 1. the collective thrust u1 is kept, clamped
-/// only to [4 b Ω_min², 4 b Ω_max²]; 2. roll and pitch torque are kept as far as the range
-/// left at that thrust allows, scaled down together so that their direction is kept;
-/// 3. yaw torque gets what is left and is clamped. Each step that acts sets its flag.
+namespace detail {
+
+/// The constants of the inverse rotor map for one parameter set, computed once so that the
+/// per-step path has no division: squared speed limits and the reciprocal input factors.
+template <class Scalar>
+struct RotorMapCoefficients {
+  Scalar lo;           ///< Ω_min² [rad²/s²]
+  Scalar hi;           ///< Ω_max² [rad²/s²]
+  Scalar inv_thrust4;  ///< 1 / (4 b)
+  Scalar inv_torque2;  ///< 1 / (2 l b)
+  Scalar inv_drag4;    ///< 1 / (4 d)
+
+  explicit RotorMapCoefficients(const QuadrotorParameters<Scalar>& p) noexcept
+      : lo(p.min_rotor_speed * p.min_rotor_speed),
+        hi(p.max_rotor_speed * p.max_rotor_speed),
+        inv_thrust4(Scalar(1) / (Scalar(4) * p.thrust_factor)),
+        // l b first, as validate() does: (2 l) b can overflow where 2 (l b) does not.
+        inv_torque2(Scalar(1) / (Scalar(2) * (p.arm_length * p.thrust_factor))),
+        inv_drag4(Scalar(1) / (Scalar(4) * p.drag_factor)) {}
+};
+
+/// input_to_rotor_speeds with the coefficients precomputed (see there for the contract).
 template <class Scalar>
 RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
+                                           const RotorMapCoefficients<Scalar>& k,
                                            const Vector4<Scalar>& u) noexcept {
   RotorCommand<Scalar> cmd;
-  const Scalar lo = p.min_rotor_speed * p.min_rotor_speed;
-  const Scalar hi = p.max_rotor_speed * p.max_rotor_speed;
+  const Scalar lo = k.lo;
+  const Scalar hi = k.hi;
   if (!all_finite(u)) {
     cmd.status.set(StatusFlag::kNonFiniteCommand);
     const Scalar hover = std::clamp(p.hover_rotor_speed(), p.min_rotor_speed, p.max_rotor_speed);
@@ -84,16 +102,21 @@ RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
     return cmd;
   }
   // Squared-speed components: Ω1² = w + r + y, Ω3² = w − r + y, Ω2² = w + q − y, Ω4² = w − q − y.
-  Scalar w = u(0) / (Scalar(4) * p.thrust_factor);
-  Scalar r = u(1) / (Scalar(2) * p.arm_length * p.thrust_factor);
-  Scalar q = u(2) / (Scalar(2) * p.arm_length * p.thrust_factor);
-  Scalar y = u(3) / (Scalar(4) * p.drag_factor);
+  Scalar w = u(0) * k.inv_thrust4;
+  Scalar r = u(1) * k.inv_torque2;
+  Scalar q = u(2) * k.inv_torque2;
+  Scalar y = u(3) * k.inv_drag4;
 
   if (w < lo || w > hi) {
     w = std::clamp(w, lo, hi);
     cmd.status.set(StatusFlag::kThrustSaturated);
   }
   const Scalar room = std::min(hi - w, w - lo);
+  // A finite but huge request can overflow the products above; keep such a component at the
+  // largest finite value so that the scaling below stays finite (inf * 0 would give NaN).
+  const Scalar finite_max = std::numeric_limits<Scalar>::max();
+  r = std::clamp(r, -finite_max, finite_max);
+  q = std::clamp(q, -finite_max, finite_max);
   const Scalar largest = std::max(std::abs(r), std::abs(q));
   if (largest > room) {
     const Scalar scale = largest > Scalar(0) ? room / largest : Scalar(0);
@@ -116,6 +139,20 @@ RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
   }
   cmd.achieved = rotor_speeds_to_input(p, cmd.speed);
   return cmd;
+}
+
+}  // namespace detail
+
+/// (u1..u4) → rotor speeds, with rotor-speed limits.
+///
+/// Saturation priority (documented contract): 1. the collective thrust u1 is kept, clamped
+/// only to [4 b Ω_min², 4 b Ω_max²]; 2. roll and pitch torque are kept as far as the range
+/// left at that thrust allows, scaled down together so that their direction is kept;
+/// 3. yaw torque gets what is left and is clamped. Each step that acts sets its flag.
+template <class Scalar>
+RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
+                                           const Vector4<Scalar>& u) noexcept {
+  return detail::input_to_rotor_speeds(p, detail::RotorMapCoefficients<Scalar>(p), u);
 }
 
 }  // namespace quadctl

@@ -33,8 +33,9 @@ struct AscendingCircle {
 
   TrajectorySample<Scalar> sample(Scalar t) const noexcept {
     const Scalar w = angular_rate;
-    const Scalar s = std::sin(w * t);
-    const Scalar c = std::cos(w * t);
+    const SinCos<Scalar> sc(w * t);
+    const Scalar s = sc.s;
+    const Scalar c = sc.c;
     const Scalar r1 = radius * w;
     const Scalar r2 = r1 * w;
     const Scalar r3 = r2 * w;

@@ -25,8 +25,9 @@ struct Lissajous {
     for (int i = 0; i < 3; ++i) {
       const Scalar w = frequency(i);
       const Scalar arg = w * t + phase(i);
-      const Scalar s = amplitude(i) * std::sin(arg);
-      const Scalar c = amplitude(i) * std::cos(arg);
+      const SinCos<Scalar> sc(arg);
+      const Scalar s = amplitude(i) * sc.s;
+      const Scalar c = amplitude(i) * sc.c;
       out.position(i) = center(i) + s;
       out.velocity(i) = w * c;
       out.acceleration(i) = -w * w * s;
@@ -34,8 +35,9 @@ struct Lissajous {
       out.snap(i) = w * w * w * w * s;
     }
     const Scalar wy = yaw_frequency;
-    const Scalar sy = yaw_amplitude * std::sin(wy * t);
-    const Scalar cy = yaw_amplitude * std::cos(wy * t);
+    const SinCos<Scalar> scy(wy * t);
+    const Scalar sy = yaw_amplitude * scy.s;
+    const Scalar cy = yaw_amplitude * scy.c;
     out.yaw = yaw_offset + sy;
     out.yaw_rate = wy * cy;
     out.yaw_acceleration = -wy * wy * sy;

@@ -24,9 +24,13 @@ struct TrajectorySample {
 
   /// True when no field is NaN or Inf.
   bool is_finite() const noexcept {
-    return all_finite(position) && all_finite(velocity) && all_finite(acceleration) &&
-           all_finite(jerk) && all_finite(snap) && std::isfinite(yaw) && std::isfinite(yaw_rate) &&
-           std::isfinite(yaw_acceleration);
+    // One reduction over every field (see finite_probe): checked every step.
+    const Scalar zero(0);
+    return (position.array() * zero + velocity.array() * zero + acceleration.array() * zero +
+            jerk.array() * zero + snap.array() * zero)
+                   .sum() +
+               (yaw * zero + yaw_rate * zero + yaw_acceleration * zero) ==
+           zero;
   }
 };
 
