@@ -1,0 +1,31 @@
+// Shared pieces of the typed unit tests: the scalar types every template is tested with,
+// their names in test output, and machine epsilon.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+#include <type_traits>
+
+namespace quadctl_test {
+
+/// Every template is instantiated for both precisions (Sophus style).
+using Scalars = ::testing::Types<float, double>;
+
+/// Names the typed-test instances "float" and "double".
+class ScalarName {
+ public:
+  template <class T>
+  static std::string GetName(int /*index*/) {
+    return std::is_same<T, float>::value ? "float" : "double";
+  }
+};
+
+/// Machine epsilon of Scalar.
+template <class Scalar>
+constexpr Scalar eps() {
+  return std::numeric_limits<Scalar>::epsilon();
+}
+
+}  // namespace quadctl_test
