@@ -400,7 +400,7 @@ const char* check_step(const quadctl::CascadeController<Scalar, Law>& ctl,
   const bool ref_finite = ref.is_finite();
   if (o.status.has(StatusFlag::kNonFiniteState) != !x_finite)
     return "step: kNonFiniteState differs from the state's finiteness";
-  if (o.status.has(StatusFlag::kNonFiniteReference) != (x_finite && !ref_finite))
+  if (o.status.has(StatusFlag::kNonFiniteReference) != !ref_finite)
     return "step: kNonFiniteReference differs from the reference's finiteness";
   if (o.status.is_error()) {
     if (bounded_inputs) return "step: error flag on bounded, valid inputs";

@@ -515,13 +515,14 @@ TYPED_TEST(CascadeGuards, NonFiniteStateAndReferenceGiveFallback) {
       }
     }
   }
-  // Both non-finite: an error flag (the state is reported) and the fallback.
+  // Both non-finite: both error flags and the fallback.
   PaperState<S> x;
   x.velocity.y() = std::numeric_limits<S>::quiet_NaN();
   TrajectorySample<S> r;
   r.jerk.x() = std::numeric_limits<S>::infinity();
   const ControlOutput<S> o = this->st(x, r);
   EXPECT_TRUE(o.status.has(StatusFlag::kNonFiniteState)) << flags(o.status);
+  EXPECT_TRUE(o.status.has(StatusFlag::kNonFiniteReference)) << flags(o.status);
   this->expect_fallback(o);
 }
 

@@ -154,17 +154,30 @@ TYPED_TEST(RotorMapLayout, InverseMapRoundTripsSpeedsInsideTheLimits) {
   }
 }
 
-// Known defect: rotor speeds inside the limits whose inputs the inverse map
-// does not reproduce (roll is scaled down and kRollPitchTorqueSaturated set, although the
-// request is exactly achievable). Disabled until rotor_map.hpp handles it; enable then.
-TYPED_TEST(RotorMapLayout, DISABLED_InverseMapRoundTripsEveryFeasibleSpeedSet) {
+// Every speed set inside the limits is realisable, so the inverse map must give it back with
+// no saturation flag — including sets whose roll/pitch difference only fits because yaw
+// shifts the pairs (e.g. (480, 470, 100, 460): |Ω1² − Ω3²|/2 exceeds min(hi − w, w − lo)).
+// Speeds are drawn 1 rad/s inside the limits, so the squared-speed margin (≥ 2·50·1 = 100)
+// dwarfs the rounding of the round trip (float: ~8 eps · Ω_max² ≈ 0.12).
+TYPED_TEST(RotorMapLayout, InverseMapRoundTripsEveryFeasibleSpeedSet) {
   using S = TypeParam;
   const quadctl::QuadrotorParameters<S> p;
-  const Vector4<S> speed(S(480), S(470), S(100), S(460));  // all within [50, 500]
-  const RotorCommand<S> cmd =
-      quadctl::input_to_rotor_speeds(p, quadctl::rotor_speeds_to_input(p, speed).u);
-  EXPECT_TRUE(cmd.status.ok()) << cmd.status.bits();
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(cmd.speed(i), speed(i), S(1e-2)) << "rotor " << i + 1;
+  std::mt19937 gen(20261212u);
+  std::uniform_real_distribution<double> dist(static_cast<double>(p.min_rotor_speed) + 1.0,
+                                              static_cast<double>(p.max_rotor_speed) - 1.0);
+  std::vector<Vector4<S>> sets = {Vector4<S>(S(480), S(470), S(100), S(460)),
+                                  Vector4<S>(S(499), S(499), S(51), S(499))};
+  for (int n = 0; n < 2000; ++n) {
+    sets.emplace_back(static_cast<S>(dist(gen)), static_cast<S>(dist(gen)),
+                      static_cast<S>(dist(gen)), static_cast<S>(dist(gen)));
+  }
+  for (const Vector4<S>& speed : sets) {
+    const RotorCommand<S> cmd =
+        quadctl::input_to_rotor_speeds(p, quadctl::rotor_speeds_to_input(p, speed).u);
+    ASSERT_TRUE(cmd.status.ok()) << cmd.status.bits() << " for " << speed.transpose();
+    // Speed error from a squared-speed error δ: δ / (2 Ω) ≤ 0.12 / 100 in float.
+    for (int i = 0; i < 4; ++i) ASSERT_NEAR(cmd.speed(i), speed(i), S(2e-3)) << "rotor " << i + 1;
+  }
 }
 
 TYPED_TEST(RotorMapLayout, ThrustOutsideTheRotorRangeIsClamped) {
@@ -214,13 +227,21 @@ TYPED_TEST(RotorMapLayout, RollPitchSaturationKeepsDirectionAndThrust) {
   EXPECT_NEAR(a2 * request(2) - a3 * request(1), S(0), tol);
   EXPECT_GT(a2 * request(1) + a3 * request(2), S(0));
   EXPECT_LT(std::hypot(a2, a3), std::hypot(request(1), request(2)));
-  // Scaled as far as the documented range allows: the larger of |u2|, |u3| is
-  // 2 l b · min(w − Ω_min², Ω_max² − w), w = u1 / (4 b) the mean squared speed.
+  // Scaled to the edge of what is realisable. With r = u2/(2 l b), q = u3/(2 l b) and
+  // w = u1/(4 b), the squared speeds are w ± r + y and w ± q − y; some y keeps all four in
+  // [lo, hi] iff max(|r|, |q|) ≤ (hi − lo)/2 and |r| + |q| ≤ 2 min(w − lo, hi − w) (the two
+  // y-intervals [lo − w + |r|, hi − w − |r|] and [w + |q| − hi, w − |q| − lo] intersect).
+  // So the scale is the largest s ≤ 1 meeting both.
+  const S lo = p.min_rotor_speed * p.min_rotor_speed;
+  const S hi = p.max_rotor_speed * p.max_rotor_speed;
   const S w = u1 / (S(4) * p.thrust_factor);
-  const S room = std::min(w - p.min_rotor_speed * p.min_rotor_speed,
-                          p.max_rotor_speed * p.max_rotor_speed - w);
-  EXPECT_NEAR(std::max(std::abs(a2), std::abs(a3)), S(2) * p.arm_length * p.thrust_factor * room,
-              tol);
+  const S r = std::abs(request(1)) / (S(2) * p.arm_length * p.thrust_factor);
+  const S q = std::abs(request(2)) / (S(2) * p.arm_length * p.thrust_factor);
+  const S scale = std::min(
+      {S(1), (hi - lo) / (S(2) * std::max(r, q)), S(2) * std::min(w - lo, hi - w) / (r + q)});
+  EXPECT_LT(scale, S(1));
+  EXPECT_NEAR(a2, scale * request(1), tol);
+  EXPECT_NEAR(a3, scale * request(2), tol);
 }
 
 TYPED_TEST(RotorMapLayout, YawSaturationKeepsThrustAndRollPitch) {

@@ -35,7 +35,8 @@ struct ControlOutput {
   Vector4<Scalar> input = Vector4<Scalar>::Zero();
   /// (u1..u4) the laws asked for, before rotor saturation.
   Vector4<Scalar> requested_input = Vector4<Scalar>::Zero();
-  /// Rotor speeds to command [rad/s], within the rotor limits.
+  /// Rotor speeds to command [rad/s], within the rotor limits (all zero, motors off, after
+  /// kInvalidConfiguration: the limits themselves may be unusable then).
   Vector4<Scalar> rotor_speed = Vector4<Scalar>::Zero();
   /// Ωr of those rotor speeds [rad/s].
   Scalar omega_r = Scalar(0);
@@ -105,7 +106,8 @@ class CascadeController {
     }
     if (!x.is_finite() || !ref.is_finite()) {
       out = Output{};
-      out.status.set(x.is_finite() ? StatusFlag::kNonFiniteReference : StatusFlag::kNonFiniteState);
+      if (!x.is_finite()) out.status.set(StatusFlag::kNonFiniteState);
+      if (!ref.is_finite()) out.status.set(StatusFlag::kNonFiniteReference);
       return fallback(out);
     }
     // compute() writes every field of out, so only the status needs resetting (no zero-fill

@@ -35,7 +35,8 @@ enum class StatusFlag : std::uint32_t {
   kNonFiniteReference = 1u << 17,
   /// Error: a command given to the rotor map had a NaN or Inf. Output is the fallback.
   kNonFiniteCommand = 1u << 18,
-  /// Error: the parameters or gains fail validate(). Output is the safe fallback.
+  /// Error: the parameters or gains fail validate(). Output is all zero (motors off), since
+  /// no fallback can be trusted with invalid parameters.
   kInvalidConfiguration = 1u << 19,
 };
 

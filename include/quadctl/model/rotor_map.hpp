@@ -111,15 +111,25 @@ RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
     w = std::clamp(w, lo, hi);
     cmd.status.set(StatusFlag::kThrustSaturated);
   }
-  const Scalar room = std::min(hi - w, w - lo);
   // A finite but huge request can overflow the products above; keep such a component at the
   // largest finite value so that the scaling below stays finite (inf * 0 would give NaN).
   const Scalar finite_max = std::numeric_limits<Scalar>::max();
   r = std::clamp(r, -finite_max, finite_max);
   q = std::clamp(q, -finite_max, finite_max);
-  const Scalar largest = std::max(std::abs(r), std::abs(q));
-  if (largest > room) {
-    const Scalar scale = largest > Scalar(0) ? room / largest : Scalar(0);
+  // Exact feasible set of (r, q) at this thrust, i.e. some yaw term y keeps all four squared
+  // speeds in [lo, hi] (from the two y-intervals below being non-empty):
+  //   max(|r|, |q|) <= (hi − lo)/2   and   |r| + |q| <= 2 min(w − lo, hi − w).
+  // Outside it, (r, q) is scaled by the largest factor that fits: direction kept.
+  const Scalar ar = std::abs(r);
+  const Scalar aq = std::abs(q);
+  const Scalar half_span = (hi - lo) / Scalar(2);
+  const Scalar sum_room = Scalar(2) * std::min(hi - w, w - lo);
+  const Scalar largest = std::max(ar, aq);
+  const Scalar sum = ar + aq;  // may be +inf for two huge finite terms: the scale is then 0
+  if (largest > half_span || sum > sum_room) {
+    Scalar scale = Scalar(1);
+    if (largest > half_span) scale = std::min(scale, half_span / largest);
+    if (sum > sum_room) scale = std::min(scale, sum_room / sum);
     r *= scale;
     q *= scale;
     cmd.status.set(StatusFlag::kRollPitchTorqueSaturated);
@@ -146,9 +156,10 @@ RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
 /// (u1..u4) → rotor speeds, with rotor-speed limits.
 ///
 /// Saturation priority (documented contract): 1. the collective thrust u1 is kept, clamped
-/// only to [4 b Ω_min², 4 b Ω_max²]; 2. roll and pitch torque are kept as far as the range
-/// left at that thrust allows, scaled down together so that their direction is kept;
-/// 3. yaw torque gets what is left and is clamped. Each step that acts sets its flag.
+/// only to [4 b Ω_min², 4 b Ω_max²]; 2. roll and pitch torque are kept whenever some yaw
+/// torque makes them realisable at that thrust (yaw then gives way), otherwise scaled down
+/// together, direction kept, to the edge of what is realisable; 3. yaw torque gets what is
+/// left and is clamped. Each step that acts sets its flag. Every realisable speed set round-trips.
 template <class Scalar>
 RotorCommand<Scalar> input_to_rotor_speeds(const QuadrotorParameters<Scalar>& p,
                                            const Vector4<Scalar>& u) noexcept {
