@@ -27,13 +27,7 @@ using quadctl::Vector4;
 
 using quadctl_test::eps;
 
-template <class Scalar>
-Matrix3<Scalar> zyx_angle_axis(const Vector3<Scalar>& e) {
-  using AA = Eigen::AngleAxis<Scalar>;
-  return (AA(e.z(), Vector3<Scalar>::UnitZ()) * AA(e.y(), Vector3<Scalar>::UnitY()) *
-          AA(e.x(), Vector3<Scalar>::UnitX()))
-      .toRotationMatrix();
-}
+using quadctl_test::zyx_angle_axis;
 
 // Time derivative of T(Θ) (Θ̇ = T ω), differentiated by hand from
 // T = [1, sφ tθ, cφ tθ; 0, cφ, −sφ; 0, sφ/cθ, cφ/cθ].

@@ -25,14 +25,7 @@ using quadctl::Vector3;
 
 using quadctl_test::eps;
 
-// R = Rz(ψ) Ry(θ) Rx(φ) built with Eigen's axis-angle rotations, independent of the library.
-template <class Scalar>
-Matrix3<Scalar> zyx_angle_axis(const Vector3<Scalar>& e) {
-  using AA = Eigen::AngleAxis<Scalar>;
-  return (AA(e.z(), Vector3<Scalar>::UnitZ()) * AA(e.y(), Vector3<Scalar>::UnitY()) *
-          AA(e.x(), Vector3<Scalar>::UnitX()))
-      .toRotationMatrix();
-}
+using quadctl_test::zyx_angle_axis;
 
 // ZYX angles of a rotation matrix (|θ| < π/2), written out by hand.
 template <class Scalar>

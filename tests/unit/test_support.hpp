@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -26,6 +28,14 @@ class ScalarName {
 template <class Scalar>
 constexpr Scalar eps() {
   return std::numeric_limits<Scalar>::epsilon();
+}
+
+/// R = Rz(ψ) Ry(θ) Rx(φ) from Eigen's axis-angle rotations: independent of the library's R.
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> zyx_angle_axis(const Eigen::Matrix<Scalar, 3, 1>& e) {
+  using AA = Eigen::AngleAxis<Scalar>;
+  using V = Eigen::Matrix<Scalar, 3, 1>;
+  return (AA(e.z(), V::UnitZ()) * AA(e.y(), V::UnitY()) * AA(e.x(), V::UnitX())).toRotationMatrix();
 }
 
 }  // namespace quadctl_test

@@ -48,16 +48,6 @@ AttitudeTerms<Scalar> attitude_backstepping(const BacksteppingGains<Scalar>& g,
           Vector3<Scalar>(roll.command, pitch.command, yaw.command)};
 }
 
-/// Torques for the paper's model: u = diag(I)(Θ̈_des − f), f from eq. (3).
-/// @note See Eqs. (30)–(32).
-template <class Scalar>
-Vector3<Scalar> torques_for_paper_model(const QuadrotorParameters<Scalar>& p,
-                                        const Vector3<Scalar>& euler_rate, Scalar omega_r,
-                                        const Vector3<Scalar>& euler_accel) noexcept {
-  const Vector3<Scalar> f = paper_model_drift(p, euler_rate, omega_r);
-  return Vector3<Scalar>(p.inertia_xx, p.inertia_yy, p.inertia_zz).cwiseProduct(euler_accel - f);
-}
-
 /// Torques for the Newton-Euler rigid body: ω = W Θ̇, ω̇_des = W Θ̈_des + Ẇ Θ̇,
 /// τ = I ω̇_des + ω × (I ω + J Ωr e_z). Inverts eq. (2) exactly, so that the Euler angles
 /// of the rigid body follow Θ̈_des.

@@ -220,6 +220,7 @@ class CascadeController {
     if (config_.torque_mapping == TorqueMapping::kRigidBody) {
       torque = torques_for_rigid_body(params_, trig, x.euler_rate, last_omega_r_, att.euler_accel);
     } else {
+      // u_i = I_ii (Θ̈_des,i − f_i): eqs. (30)–(32), exact for the paper's model, eq. (3).
       torque = inertia_.cwiseProduct(att.euler_accel - f_drift);
     }
 

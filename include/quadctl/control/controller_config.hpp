@@ -12,7 +12,8 @@ namespace quadctl {
 /// Backstepping gains k1..k12 of Section III (k5, k6 do not exist in the paper).
 /// Defaults (not in the paper): the loops get faster inwards. Position k3 = k4 = 2 and
 /// altitude k1 = k2 = 2 put the translational poles near −2 rad/s (with k_p = 1 + k3 k4 = 5,
-/// k_d = k3 + k4 = 4), keeping the circle2160 transient below 40° of reference tilt.
+/// k_d = k3 + k4 = 4), keeping the circle2160 start-up at 37° of reference tilt (44° for the
+/// SAA baseline with the equivalent gains).
 /// Attitude 12/s and 12/s put the attitude poles near −12 rad/s: six times the position
 /// loop and well inside the 100 Hz sampling (ω·dt = 0.12).
 template <class Scalar>
@@ -39,9 +40,10 @@ struct PdGains {
 /// Guards of SPEC §2.7. Each one sets its StatusFlag when it acts.
 template <class Scalar>
 struct ControllerLimits {
-  /// Largest angle between the commanded thrust vector and world z [rad]. It bounds both
-  /// |φ_d| and |θ_d|. Default 60°: well below Assumption 1's 90°, and above the 38° that the
-  /// default gains ask for in the circle2160 transient.
+  /// Largest reference tilt [rad]; it bounds both |φ_d| and |θ_d|. State transformation: the
+  /// angle between the commanded thrust vector and world z. SAA: |a_h|/g, the tilt that the
+  /// linear map asks for. Default 60°: well below Assumption 1's 90°, and above the 37° (44°
+  /// for the SAA) that the default gains ask for in the circle2160 start-up.
   Scalar max_reference_tilt = deg_to_rad(Scalar(60));
   /// Lower bound of ũ1 = T1 u1 (eq. (14)) [m/s²], keeping T2 of eq. (18) invertible.
   /// Default 1 m/s² (about 0.1 g): a near free-fall command still keeps thrust pointing up.
@@ -54,7 +56,10 @@ struct ControllerLimits {
 /// How the attitude loop gets φ̇_d, φ̈_d, θ̇_d, θ̈_d (SPEC §2.6).
 enum class ReferenceDerivatives {
   /// Chain rule through eqs. (14)–(25) with the reference's jerk and snap and the
-  /// model-predicted acceleration (default: exact in the absence of lag, no tuning).
+  /// model-predicted acceleration (default; no tuning, no lag). The first derivatives are exact
+  /// under the model; the second ones take the error jerk from the closed-loop prediction
+  /// e⃛ = ċ − r⃛, which attitude lag breaks in transients (off by up to ~10 rad/s² in the first
+  /// second of circle2160) and which holds in steady state (to ~1e-3 rad/s²).
   kAnalytic,
   /// Second-order critically damped command filter of the raw reference angles
   /// (Farrell et al., IEEE TAC 2009, without the compensated-error signals).
@@ -76,6 +81,8 @@ enum class TorqueMapping {
 template <class Scalar>
 struct ControllerConfig {
   BacksteppingGains<Scalar> gains;
+  /// SAA baseline gains. The default is equivalent to the *default* backstepping gains; after
+  /// changing k3 or k4, set `pd = PdGains<Scalar>::equivalent_to(gains)` to keep SPEC §3's rule.
   PdGains<Scalar> pd = PdGains<Scalar>::equivalent_to(BacksteppingGains<Scalar>{});
   ControllerLimits<Scalar> limits;
   ReferenceDerivatives derivatives = ReferenceDerivatives::kAnalytic;
@@ -83,7 +90,8 @@ struct ControllerConfig {
   /// Natural frequency of the command filter [rad/s] (kCommandFilter only). Default 40 rad/s:
   /// over three times the attitude bandwidth, ω·dt = 0.4 (the filter is discretised exactly).
   Scalar filter_natural_frequency = Scalar(40);
-  /// Control period [s]; the paper samples at 0.01 s. Used by the command filter.
+  /// Control period [s]; the paper samples at 0.01 s. Used by the command filter, so it must
+  /// equal the period at which step() is called (SimulationConfig::control_period in simulate).
   Scalar control_period = Scalar(0.01);
 };
 

@@ -31,14 +31,9 @@ struct StateTransformationLaw {
   static Vector2<Scalar> pd_gains(const ControllerConfig<Scalar>& c) noexcept {
     return Vector2<Scalar>(Scalar(1) + c.gains.k3 * c.gains.k4, c.gains.k3 + c.gains.k4);
   }
+  /// Reference roll and pitch, eqs. (16)–(18), (25), with sin ψ, cos ψ and tan(max_tilt)
+  /// precomputed (the cascade's per-step path). See state_transformation_reference.
   /// @note See Eqs. (16)–(18), (25).
-  template <class Scalar>
-  static ReferenceAttitude<Scalar> reference(const Jet<Vector2<Scalar>>& a,
-                                             const Jet<Scalar>& collective, const Jet<Scalar>& yaw,
-                                             Scalar /*gravity*/, Scalar max_tilt) noexcept {
-    return state_transformation_reference(a, collective, yaw, max_tilt);
-  }
-  /// The same with sin ψ, cos ψ and tan(max_tilt) precomputed (the cascade's per-step path).
   template <class Scalar>
   static ReferenceAttitude<Scalar> reference(const Jet<Vector2<Scalar>>& a,
                                              const Jet<Scalar>& collective, const Jet<Scalar>& yaw,
@@ -71,14 +66,7 @@ struct SmallAngleLaw {
   static Vector2<Scalar> pd_gains(const ControllerConfig<Scalar>& c) noexcept {
     return Vector2<Scalar>(c.pd.kp, c.pd.kd);
   }
-  template <class Scalar>
-  static ReferenceAttitude<Scalar> reference(const Jet<Vector2<Scalar>>& a,
-                                             const Jet<Scalar>& /*collective*/,
-                                             const Jet<Scalar>& yaw, Scalar gravity,
-                                             Scalar max_tilt) noexcept {
-    return small_angle_reference(a, yaw, gravity, max_tilt);
-  }
-  /// The same with sin ψ and cos ψ precomputed (the cascade's per-step path).
+  /// SAA reference roll and pitch (see small_angle_reference), sin ψ and cos ψ precomputed.
   template <class Scalar>
   static ReferenceAttitude<Scalar> reference(const Jet<Vector2<Scalar>>& a,
                                              const Jet<Scalar>& /*collective*/,

@@ -10,6 +10,12 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+// -ffast-math / -ffinite-math-only let the compiler assume that no NaN or Inf exists, which
+// removes every finiteness guard of this library (std::isfinite folds to true).
+#error "quadctl needs NaN/Inf semantics: do not compile it with -ffast-math or -ffinite-math-only"
+#endif
+
 namespace quadctl {
 
 /// Fixed-size Eigen aliases used throughout the library.

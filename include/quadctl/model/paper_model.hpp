@@ -17,26 +17,6 @@
 
 namespace quadctl {
 
-/// Drift terms (f1, f2, f3) of the rotational part of eq. (3) [rad/s²]:
-/// φ̈ = f1 + u2/Ixx, θ̈ = f2 + u3/Iyy, ψ̈ = f3 + u4/Izz.
-/// @note See Eqs. (26), (31), (32), with f2 = φ̇ψ̇(...) (SPEC §2.2) and the physical
-/// gyroscopic signs (SPEC §2.4).
-template <class Scalar>
-Vector3<Scalar> paper_model_drift(const QuadrotorParameters<Scalar>& p,
-                                  const Vector3<Scalar>& euler_rate, Scalar omega_r) noexcept {
-  const Scalar dr = euler_rate.x();
-  const Scalar dp = euler_rate.y();
-  const Scalar dy = euler_rate.z();
-  const Scalar jw = p.rotor_inertia * omega_r;
-  // The same arithmetic as detail::paper_model_drift with PaperModelCoefficients (below), so
-  // that the models and the controllers agree to the last bit.
-  return Vector3<Scalar>(dp * dy * ((p.inertia_yy - p.inertia_zz) / p.inertia_xx) -
-                             jw * dp * (Scalar(1) / p.inertia_xx),
-                         dr * dy * ((p.inertia_zz - p.inertia_xx) / p.inertia_yy) +
-                             jw * dr * (Scalar(1) / p.inertia_yy),
-                         dr * dp * ((p.inertia_xx - p.inertia_yy) / p.inertia_zz));
-}
-
 namespace detail {
 
 /// The constants of eq. (3) for one parameter set, computed once so that the per-step path
@@ -73,6 +53,16 @@ Vector3<Scalar> paper_model_drift(const PaperModelCoefficients<Scalar>& c,
 }
 
 }  // namespace detail
+
+/// Drift terms (f1, f2, f3) of the rotational part of eq. (3) [rad/s²]:
+/// φ̈ = f1 + u2/Ixx, θ̈ = f2 + u3/Iyy, ψ̈ = f3 + u4/Izz.
+/// @note See Eqs. (26), (31), (32), with f2 = φ̇ψ̇(...) (SPEC §2.2) and the physical
+/// gyroscopic signs (SPEC §2.4): f1 carries −J Ωr θ̇/Ixx, f2 carries +J Ωr φ̇/Iyy.
+template <class Scalar>
+Vector3<Scalar> paper_model_drift(const QuadrotorParameters<Scalar>& p,
+                                  const Vector3<Scalar>& euler_rate, Scalar omega_r) noexcept {
+  return detail::paper_model_drift(detail::PaperModelCoefficients<Scalar>(p), euler_rate, omega_r);
+}
 
 /// The paper's model, eq. (3). State: PaperState.
 template <class Scalar>
