@@ -22,27 +22,31 @@ struct AttitudeTerms {
   Vector3<Scalar> euler_accel;  ///< Θ̈_des [rad/s²]
 };
 
-/// Backstepping on each Euler angle.
+/// Yaw backstepping: e11 = wrap(ψ − ψ_d), x̄12 = −k11 e11 + ψ̇_d (34), e12 = ψ̇ − x̄12,
+/// ψ̈_des = −k12 e12 + x̄12' − e11 so that u4 = I_zz(ψ̈_des − f3) is eq. (32). The wrapped
+/// error makes every yaw reference work.
+/// @note See Eqs. (32), (34).
+template <class Scalar>
+BacksteppingTerms<Scalar> yaw_backstepping(const BacksteppingGains<Scalar>& g, Scalar yaw,
+                                           Scalar yaw_rate, Scalar ref, Scalar ref_rate,
+                                           Scalar ref_accel) noexcept {
+  return backstepping_step(g.k11, g.k12, wrap_angle(yaw - ref), yaw_rate - ref_rate, ref_accel);
+}
+
+/// Roll and pitch backstepping, joined with the yaw loop's terms (yaw_backstepping).
 /// Roll: e7 = φ − φ_d (27), x̄8 = −k7 e7 + φ̇_d (28), e8 = φ̇ − x̄8 (29),
 /// φ̈_des = −k8 e8 + x̄8' − e7 so that u2 = I_xx(φ̈_des − f1) is eq. (30).
-/// Pitch (k9, k10) gives eq. (31) with (33); yaw (k11, k12) gives eq. (32) with (34).
-/// @note See Eqs. (26)–(34).
+/// Pitch (k9, k10) gives eq. (31) with (33). `ref*` are (φ_d, θ_d) and their derivatives.
+/// @note See Eqs. (26)–(31), (33).
 template <class Scalar>
-AttitudeTerms<Scalar> attitude_backstepping(const BacksteppingGains<Scalar>& g,
-                                            const Vector3<Scalar>& euler,
-                                            const Vector3<Scalar>& euler_rate,
-                                            const Vector3<Scalar>& ref,
-                                            const Vector3<Scalar>& ref_rate,
-                                            const Vector3<Scalar>& ref_accel) noexcept {
-  Vector3<Scalar> e = euler - ref;
-  e.z() = wrap_angle(e.z());
-  const Vector3<Scalar> de = euler_rate - ref_rate;
-  const BacksteppingTerms<Scalar> roll =
-      backstepping_step(g.k7, g.k8, e.x(), de.x(), ref_accel.x());
-  const BacksteppingTerms<Scalar> pitch =
-      backstepping_step(g.k9, g.k10, e.y(), de.y(), ref_accel.y());
-  const BacksteppingTerms<Scalar> yaw =
-      backstepping_step(g.k11, g.k12, e.z(), de.z(), ref_accel.z());
+AttitudeTerms<Scalar> attitude_backstepping(
+    const BacksteppingGains<Scalar>& g, const Vector3<Scalar>& euler,
+    const Vector3<Scalar>& euler_rate, const Vector2<Scalar>& ref, const Vector2<Scalar>& ref_rate,
+    const Vector2<Scalar>& ref_accel, const BacksteppingTerms<Scalar>& yaw) noexcept {
+  const BacksteppingTerms<Scalar> roll = backstepping_step(
+      g.k7, g.k8, euler.x() - ref.x(), euler_rate.x() - ref_rate.x(), ref_accel.x());
+  const BacksteppingTerms<Scalar> pitch = backstepping_step(
+      g.k9, g.k10, euler.y() - ref.y(), euler_rate.y() - ref_rate.y(), ref_accel.y());
   return {Vector3<Scalar>(roll.outer_error, pitch.outer_error, yaw.outer_error),
           Vector3<Scalar>(roll.inner_error, pitch.inner_error, yaw.inner_error),
           Vector3<Scalar>(roll.command, pitch.command, yaw.command)};

@@ -14,6 +14,8 @@
 /// T is the scalar or a fixed-size Eigen vector (one loop per coefficient).
 #pragma once
 
+#include "quadctl/core/math.hpp"
+
 namespace quadctl {
 
 /// Errors and command of one backstepping loop.
@@ -33,16 +35,24 @@ BacksteppingTerms<T> backstepping_step(Scalar k_a, Scalar k_b, const T& error, c
   return {error, inner, T(virtual_rate - k_b * inner - error)};
 }
 
-/// First and second time derivatives of a PD-with-feed-forward command
-/// c = r̈ − k_p e − k_d ė, given the predicted error acceleration ë (from the model).
-/// The error jerk needed for c̈ is taken from the closed-loop prediction e⃛ = ċ − r⃛
-/// (the loop tracks its own command); SPEC §2.6.
+/// (k_p, k_d) = (1 + k_a k_b, k_a + k_b): the PD law with feed-forward that the two-step
+/// backstepping law equals (see the file comment).
+template <class Scalar>
+Vector2<Scalar> pd_equivalent_gains(Scalar k_a, Scalar k_b) noexcept {
+  return Vector2<Scalar>(Scalar(1) + k_a * k_b, k_a + k_b);
+}
+
+/// ċ and c̈ of a command, as returned by pd_command_derivatives.
 template <class Scalar, class T>
 struct CommandDerivatives {
   T rate;   ///< ċ
   T accel;  ///< c̈
 };
 
+/// First and second time derivatives of a PD-with-feed-forward command
+/// c = r̈ − k_p e − k_d ė, given the predicted error acceleration ë (from the model).
+/// The error jerk needed for c̈ is taken from the closed-loop prediction e⃛ = ċ − r⃛
+/// (the loop tracks its own command); SPEC §2.6.
 template <class Scalar, class T>
 CommandDerivatives<Scalar, T> pd_command_derivatives(Scalar k_p, Scalar k_d, const T& error_rate,
                                                      const T& error_accel, const T& reference_jerk,

@@ -146,10 +146,9 @@ class CascadeController {
     Scalar collective = params_.gravity + alt.command;
     // With u1 from eq. (11) the altitude loop is feedback-linearised: z̈ = a_z exactly, so
     // ë1 = a_z − z̈_d, and the derivatives of ũ1 follow exactly.
-    const Scalar kpz = Scalar(1) + g.k1 * g.k2;
-    const Scalar kdz = g.k1 + g.k2;
+    const Vector2<Scalar> pdz = pd_equivalent_gains(g.k1, g.k2);
     const CommandDerivatives<Scalar, Scalar> dcol = pd_command_derivatives(
-        kpz, kdz, de1, alt.command - ref.acceleration.z(), ref.jerk.z(), ref.snap.z());
+        pdz.x(), pdz.y(), de1, alt.command - ref.acceleration.z(), ref.jerk.z(), ref.snap.z());
     Jet<Scalar> col{collective, dcol.rate, dcol.accel};
     if (!(collective >= lim.min_collective_acceleration)) {
       collective = lim.min_collective_acceleration;
@@ -168,10 +167,8 @@ class CascadeController {
     // Yaw first: its commanded acceleration is the model-predicted ψ̈ for the transformation.
     const Vector3<Scalar> f_drift =
         detail::paper_model_drift(model_coeff_, x.euler_rate, last_omega_r_);
-    const Scalar e11 = wrap_angle(x.euler.z() - ref.yaw);
-    const Scalar de11 = x.euler_rate.z() - ref.yaw_rate;
-    const BacksteppingTerms<Scalar> yaw =
-        backstepping_step(g.k11, g.k12, e11, de11, ref.yaw_acceleration);
+    const BacksteppingTerms<Scalar> yaw = yaw_backstepping(
+        g, x.euler.z(), x.euler_rate.z(), ref.yaw, ref.yaw_rate, ref.yaw_acceleration);
     const Jet<Scalar> yaw_jet{x.euler.z(), x.euler_rate.z(), yaw.command};
 
     // Position, eqs. (19)–(22): commanded horizontal acceleration T2 u_p.
@@ -214,8 +211,10 @@ class CascadeController {
     }
 
     // Roll and pitch, eqs. (27)–(31), (33); the yaw terms repeat eqs. (32), (34).
-    const AttitudeTerms<Scalar> att =
-        attitude_backstepping(g, x.euler, x.euler_rate, ref_euler, ref_rate, ref_accel);
+    const AttitudeTerms<Scalar> att = attitude_backstepping(
+        g, x.euler, x.euler_rate, Vector2<Scalar>(ref_euler.template head<2>()),
+        Vector2<Scalar>(ref_rate.template head<2>()), Vector2<Scalar>(ref_accel.template head<2>()),
+        yaw);
     Vector3<Scalar> torque;
     if (config_.torque_mapping == TorqueMapping::kRigidBody) {
       torque = torques_for_rigid_body(params_, trig, x.euler_rate, last_omega_r_, att.euler_accel);

@@ -4,6 +4,7 @@
 /// Units: gains in 1/s; angles in rad; accelerations in m/s².
 #pragma once
 
+#include "quadctl/control/backstepping_step.hpp"
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/validation.hpp"
 
@@ -33,7 +34,8 @@ struct PdGains {
 
   /// The PD gains equivalent to backstepping position gains: k_p = 1 + k3 k4, k_d = k3 + k4.
   static PdGains equivalent_to(const BacksteppingGains<Scalar>& g) noexcept {
-    return PdGains{Scalar(1) + g.k3 * g.k4, g.k3 + g.k4};
+    const Vector2<Scalar> pd = pd_equivalent_gains(g.k3, g.k4);
+    return PdGains{pd.x(), pd.y()};
   }
 };
 

@@ -29,7 +29,7 @@ struct StateTransformationLaw {
   /// Equivalent PD gains (k_p, k_d) = (1 + k3 k4, k3 + k4).
   template <class Scalar>
   static Vector2<Scalar> pd_gains(const ControllerConfig<Scalar>& c) noexcept {
-    return Vector2<Scalar>(Scalar(1) + c.gains.k3 * c.gains.k4, c.gains.k3 + c.gains.k4);
+    return pd_equivalent_gains(c.gains.k3, c.gains.k4);
   }
   /// Reference roll and pitch, eqs. (16)–(18), (25), with sin ψ, cos ψ and tan(max_tilt)
   /// precomputed (the cascade's per-step path). See state_transformation_reference.
