@@ -1,9 +1,10 @@
 // circle_tracking: one closed-loop run of the ascending-circle scenario (contract: docs/cli.md).
 //
-// circle_tracking [--controller st-backstepping|saa-pd|geometric] [--degrees D]
+// circle_tracking [--controller st-backstepping|saa-pd|geometric|st-so3] [--degrees D]
 //                 [--duration T] [--radius R] [--climb-rate VZ] [--yaw-rate W] [--dt DT]
 //                 [--substeps N]
-//                 [--model paper|rigid-body] [--derivatives analytic|command-filter|none]
+//                 [--model paper|rigid-body]
+//                 [--derivatives analytic|flatness|command-filter|none]
 //                 [--torque-map paper|rigid-body] [--csv FILE] [--summary FILE] [--compare]
 //
 // Inputs are bounded to what can be flown (kUsage states the bounds): |D| <= 1e6 degrees,
@@ -58,17 +59,21 @@ constexpr double kMaxCentripetal = 1e4;  // w^2*r [m/s^2]
 constexpr double kPi = 3.14159265358979323846;
 
 const char* const kUsage =
-    "usage: circle_tracking [--controller st-backstepping|saa-pd|geometric] [--degrees D]\n"
+    "usage: circle_tracking [--controller st-backstepping|saa-pd|geometric|st-so3]\n"
+    "                       [--degrees D]\n"
     "                       [--duration T] [--radius R] [--climb-rate VZ] [--yaw-rate W]\n"
     "                       [--dt DT] [--substeps N] [--model paper|rigid-body]\n"
-    "                       [--derivatives analytic|command-filter|none]\n"
+    "                       [--derivatives analytic|flatness|command-filter|none]\n"
     "                       [--torque-map paper|rigid-body] [--csv FILE] [--summary FILE]\n"
     "                       [--compare]\n"
     "Defaults: st-backstepping, 2160 degrees in 20 s, radius 1 m, climb 0.1 m/s, yaw rate 0,\n"
     "dt 0.01 s, 1 RK4 sub-step, paper model, analytic derivatives, torque map = model.\n"
-    "--compare runs st-backstepping and saa-pd (and geometric third when it is the\n"
+    "--compare runs st-backstepping and saa-pd (and geometric or st-so3 third when it is the\n"
     "--controller); geometric takes its feed-forward from the reference's flatness and its\n"
     "moment from the rigid body, so --derivatives and --torque-map do not apply to it.\n"
+    "st-so3 is the state transformation's position law with the geometric SO(3) attitude\n"
+    "law (rigid-body moment: --torque-map does not apply to it). --derivatives flatness takes\n"
+    "the commanded acceleration's derivatives from the reference alone (no model prediction).\n"
     "Bounds: |D| <= 1e6 degrees, 0 < T <= 1e6 s, 0 <= R <= 1e4 m, |VZ| <= 100 m/s,\n"
     "|W| <= 100 rad/s, 0 < DT <= T with at most 1e8 periods, 1 <= N <= 100000; the circle's\n"
     "angular rate w = D*pi/180/T at most 100 rad/s, its speed |w|*R at most 1e3 m/s and its\n"
@@ -166,8 +171,11 @@ Options parse(int argc, char** argv) {
         o.run.controller = ControllerKind::kSmallAnglePd;
       else if (v == "geometric")
         o.run.controller = ControllerKind::kGeometric;
+      else if (v == "st-so3")
+        o.run.controller = ControllerKind::kStateTransformationSo3;
       else
-        throw UsageError{flag + ": '" + v + "' is not st-backstepping, saa-pd or geometric"};
+        throw UsageError{flag + ": '" + v +
+                         "' is not st-backstepping, saa-pd, geometric or st-so3"};
     } else if (flag == "--model") {
       if (v == "paper")
         o.run.model = ModelKind::kPaper;
@@ -182,8 +190,10 @@ Options parse(int argc, char** argv) {
         o.run.derivatives = quadctl::ReferenceDerivatives::kCommandFilter;
       else if (v == "none")
         o.run.derivatives = quadctl::ReferenceDerivatives::kNone;
+      else if (v == "flatness")
+        o.run.derivatives = quadctl::ReferenceDerivatives::kFlatness;
       else
-        throw UsageError{flag + ": '" + v + "' is not analytic, command-filter or none"};
+        throw UsageError{flag + ": '" + v + "' is not analytic, flatness, command-filter or none"};
     } else if (flag == "--torque-map") {
       o.torque_map_given = true;
       if (v == "paper")
@@ -260,10 +270,11 @@ std::string human_report(const Scenario& sc, const RunOptions& opt, const RunOut
   std::snprintf(body, sizeof body,
                 "  rms_error_m        %.6f\n  steady_rms_error_m %.6f\n  max_error_m        %.6f\n"
                 "  final_error_m      %.6f\n  max_ref_tilt_deg   %.3f\n  max_tilt_deg       %.3f\n"
-                "  max_thrust_N       %.4f\n  min_thrust_N       %.4f\n  saturated_steps    %lld\n",
+                "  max_thrust_N       %.4f\n  min_thrust_N       %.4f\n  guarded_steps      %lld\n"
+                "  error_steps        %lld\n",
                 m.rms_error_m, m.steady_rms_error_m, m.max_error_m, m.final_error_m,
                 m.max_ref_tilt_deg, m.max_tilt_deg, m.max_thrust_N, m.min_thrust_N,
-                static_cast<long long>(m.saturated_steps));
+                static_cast<long long>(m.guarded_steps), static_cast<long long>(m.error_steps));
   return std::string(head) + body;
 }
 
@@ -295,7 +306,9 @@ int execute(const Options& o) {
     RunOptions saa = o.run;
     saa.controller = ControllerKind::kSmallAnglePd;
     runs = {st, saa};
-    if (o.run.controller == ControllerKind::kGeometric) runs.push_back(o.run);
+    if (o.run.controller == ControllerKind::kGeometric ||
+        o.run.controller == ControllerKind::kStateTransformationSo3)
+      runs.push_back(o.run);
   }
 
   std::string summary_text = o.compare ? "{" : "";

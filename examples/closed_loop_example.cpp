@@ -9,7 +9,7 @@ int main() {
   quadctl::StateTransformationControllerd controller(params, quadctl::ControllerConfigd{});
   const quadctl::PaperModeld plant(params);  // eq. (3)
   const auto circle = quadctl::AscendingCircled::from_degrees(2160.0, 20.0, 1.0, 0.1, 0.0);
-  quadctl::PaperStated state;
+  quadctl::EulerStated state;
   state.position = {0.0, 1.0, 0.0};  // start: docs/scenarios-and-metrics.md S2
   quadctl::TrackingMetrics<double> metrics(20.0);
   const auto result =

@@ -109,9 +109,9 @@ RunOutcome simulate_run(const NamedRun& r, std::FILE* csv) {
   const Scenario& sc = r.scenario;
   const auto circle = quadctl::AscendingCircle<double>::from_degrees(
       sc.degrees, sc.duration, sc.radius, sc.climb_rate, sc.yaw_rate);
-  quadctl::PaperState<double> start;
+  quadctl::EulerState<double> start;
   start.position = kStartPosition;
-  typename Plant::State state = Plant::from_paper_state(start);
+  typename Plant::State state = Plant::from_euler_state(start);
   quadctl::TrackingMetrics<double> metrics(r.timing.duration);
   RunOutcome out;
   out.result = quadctl::simulate(plant, controller, circle, state, r.timing, [&](const auto& s) {
@@ -129,8 +129,12 @@ RunOutcome simulate_run(const NamedRun& r, std::FILE* csv) {
   using St = quadctl::StateTransformationController<double>;
   using Saa = quadctl::SmallAnglePdController<double>;
   using Geo = quadctl::GeometricController<double>;
+  using StSo3 = quadctl::StateTransformationSo3Controller<double>;
   const bool paper = r.options.model == ModelKind::kPaper;
   switch (r.options.controller) {
+    case ControllerKind::kStateTransformationSo3:
+      return paper ? simulate_run<StSo3, PaperModel<double>>(r, csv)
+                   : simulate_run<StSo3, RigidBodyModel<double>>(r, csv);
     case ControllerKind::kStateTransformation:
       return paper ? simulate_run<St, PaperModel<double>>(r, csv)
                    : simulate_run<St, RigidBodyModel<double>>(r, csv);
@@ -150,7 +154,8 @@ bool same_metrics(const quadctl::TrackingSummary<double>& a,
          a.max_error_m == b.max_error_m && a.final_error_m == b.final_error_m &&
          a.max_ref_tilt_deg == b.max_ref_tilt_deg && a.max_tilt_deg == b.max_tilt_deg &&
          a.max_thrust_N == b.max_thrust_N && a.min_thrust_N == b.min_thrust_N &&
-         a.saturated_steps == b.saturated_steps && a.samples == b.samples;
+         a.guarded_steps == b.guarded_steps && a.error_steps == b.error_steps &&
+         a.samples == b.samples;
 }
 
 std::string label(const NamedRun& r) {
@@ -344,13 +349,13 @@ std::string claims(const std::vector<NamedRun>& runs) {
   int paper_runs = 0;
   for (const NamedRun& r : runs) {
     if (r.study != "paper") continue;
-    guarded += r.outcome.summary.saturated_steps;
+    guarded += r.outcome.summary.guarded_steps + r.outcome.summary.error_steps;
     ++paper_runs;
   }
   md += guarded == 0 ? "- No guard acted in any of these " + std::to_string(paper_runs) +
-                           " runs (`saturated_steps` = 0).\n"
+                           " runs (`guarded_steps` = `error_steps` = 0).\n"
                      : "- Guards acted in " + std::to_string(guarded) +
-                           " control periods of these runs (`saturated_steps`).\n";
+                           " control periods of these runs (`guarded_steps` + `error_steps`).\n";
   return md;
 }
 

@@ -15,3 +15,9 @@ foreach(suite consumer cli flight embedded figures)
   endif()
   add_subdirectory(${suite})
 endforeach()
+
+# The layers of docs/architecture.md A1: every #include points to its own layer or above.
+add_test(NAME architecture.layers
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
+set_tests_properties(architecture.layers PROPERTIES LABELS architecture)

@@ -15,7 +15,12 @@
 namespace quadctl_examples {
 
 /// Which controller: the paper's two cascades, or the geometric SE(3) peer.
-enum class ControllerKind { kStateTransformation, kSmallAnglePd, kGeometric };
+enum class ControllerKind {
+  kStateTransformation,
+  kSmallAnglePd,
+  kGeometric,
+  kStateTransformationSo3
+};
 /// Which plant.
 enum class ModelKind { kPaper, kRigidBody };
 
@@ -27,6 +32,8 @@ inline const char* to_string(ControllerKind c) {
       return "saa-pd";
     case ControllerKind::kGeometric:
       return "geometric";
+    case ControllerKind::kStateTransformationSo3:
+      return "st-so3";
   }
   return "unknown";
 }
@@ -41,6 +48,8 @@ inline const char* to_string(quadctl::ReferenceDerivatives d) {
       return "command-filter";
     case quadctl::ReferenceDerivatives::kNone:
       return "none";
+    case quadctl::ReferenceDerivatives::kFlatness:
+      return "flatness";
   }
   return "unknown";
 }
@@ -114,7 +123,7 @@ namespace detail {
 
 template <class Sample>
 void write_csv_row(std::FILE* f, const Sample& s, const char* suffix) {
-  const quadctl::PaperState<double>& x = *s.state;
+  const quadctl::EulerState<double>& x = *s.state;
   const quadctl::TrajectorySample<double>& r = *s.reference;
   const quadctl::ControlOutput<double>& c = *s.control;
   const double e = (x.position - r.position).norm();
@@ -123,10 +132,11 @@ void write_csv_row(std::FILE* f, const Sample& s, const char* suffix) {
                "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u%s%s\n",
                s.time, x.position.x(), x.position.y(), x.position.z(), r.position.x(),
                r.position.y(), r.position.z(), x.euler.x(), x.euler.y(), x.euler.z(),
-               c.reference_euler.x(), c.reference_euler.y(), c.reference_euler.z(), c.input(0),
-               c.input(1), c.input(2), c.input(3), e, c.rotor_speed(0), c.rotor_speed(1),
-               c.rotor_speed(2), c.rotor_speed(3), static_cast<unsigned>(c.status.bits()),
-               suffix != nullptr ? "," : "", suffix != nullptr ? suffix : "");
+               c.reference_euler.x(), c.reference_euler.y(), c.reference_euler.z(),
+               c.achieved_input(0), c.achieved_input(1), c.achieved_input(2), c.achieved_input(3),
+               e, c.rotor_speed(0), c.rotor_speed(1), c.rotor_speed(2), c.rotor_speed(3),
+               static_cast<unsigned>(c.status.bits()), suffix != nullptr ? "," : "",
+               suffix != nullptr ? suffix : "");
 }
 
 /// The cascades' configuration for these options.
@@ -158,9 +168,9 @@ RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
   const auto circle = quadctl::AscendingCircle<double>::from_degrees(
       sc.degrees, sc.duration, sc.radius, sc.climb_rate, sc.yaw_rate);
   // The paper's start: at rest, level, at (0, 1, 0), yaw 0.
-  quadctl::PaperState<double> start;
+  quadctl::EulerState<double> start;
   start.position = quadctl::Vector3<double>(0.0, 1.0, 0.0);
-  typename Plant::State state = Plant::from_paper_state(start);
+  typename Plant::State state = Plant::from_euler_state(start);
   quadctl::SimulationConfig<double> timing;
   timing.duration = sc.duration;
   timing.control_period = sc.dt;
@@ -196,6 +206,7 @@ inline RunOutcome run_scenario(const Scenario& sc, const RunOptions& opt, std::F
   using St = quadctl::StateTransformationController<double>;
   using Saa = quadctl::SmallAnglePdController<double>;
   using Geo = quadctl::GeometricController<double>;
+  using StSo3 = quadctl::StateTransformationSo3Controller<double>;
   const bool paper = opt.model == ModelKind::kPaper;
   switch (opt.controller) {
     case ControllerKind::kStateTransformation:
@@ -204,6 +215,9 @@ inline RunOutcome run_scenario(const Scenario& sc, const RunOptions& opt, std::F
     case ControllerKind::kSmallAnglePd:
       return paper ? detail::run_with<Saa, PaperModel<double>>(sc, opt, csv, csv_suffix)
                    : detail::run_with<Saa, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
+    case ControllerKind::kStateTransformationSo3:
+      return paper ? detail::run_with<StSo3, PaperModel<double>>(sc, opt, csv, csv_suffix)
+                   : detail::run_with<StSo3, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
     case ControllerKind::kGeometric:
       break;
   }
@@ -247,7 +261,8 @@ inline std::string metrics_json_fields(const quadctl::TrackingSummary<double>& m
          ", \"max_tilt_deg\": " + json_number(m.max_tilt_deg) +
          ", \"max_thrust_N\": " + json_number(m.max_thrust_N) +
          ", \"min_thrust_N\": " + json_number(m.min_thrust_N) +
-         ", \"saturated_steps\": " + std::to_string(static_cast<long long>(m.saturated_steps));
+         ", \"guarded_steps\": " + std::to_string(static_cast<long long>(m.guarded_steps)) +
+         ", \"error_steps\": " + std::to_string(static_cast<long long>(m.error_steps));
 }
 
 /// One JSON object: the controller, the scenario's parameters, the options and the metrics.
@@ -272,8 +287,9 @@ inline std::string summary_json(const Scenario& sc, const RunOptions& opt, const
 inline std::string markdown_header(const char* label_name) {
   return std::string("| ") + label_name +
          " | rms_error_m | steady_rms_error_m | max_error_m | final_error_m | "
-         "max_ref_tilt_deg | max_tilt_deg | max_thrust_N | min_thrust_N | saturated_steps |\n"
-         "|---|---|---|---|---|---|---|---|---|---|\n";
+         "max_ref_tilt_deg | max_tilt_deg | max_thrust_N | min_thrust_N | guarded_steps | "
+         "error_steps |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|\n";
 }
 
 /// One Markdown table row of the tracking metrics.
@@ -281,10 +297,10 @@ inline std::string markdown_row(const std::string& label,
                                 const quadctl::TrackingSummary<double>& m) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "| %s | %.6f | %.6f | %.4f | %.6f | %.2f | %.2f | %.3f | %.3f | %lld |\n",
+                "| %s | %.6f | %.6f | %.4f | %.6f | %.2f | %.2f | %.3f | %.3f | %lld | %lld |\n",
                 label.c_str(), m.rms_error_m, m.steady_rms_error_m, m.max_error_m, m.final_error_m,
                 m.max_ref_tilt_deg, m.max_tilt_deg, m.max_thrust_N, m.min_thrust_N,
-                static_cast<long long>(m.saturated_steps));
+                static_cast<long long>(m.guarded_steps), static_cast<long long>(m.error_steps));
   return buf;
 }
 

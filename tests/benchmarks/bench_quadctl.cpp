@@ -21,8 +21,9 @@ namespace {
 
 using quadctl::AscendingCircle;
 using quadctl::ControlOutput;
+using quadctl::EulerState;
+using quadctl::GeometricController;
 using quadctl::PaperModel;
-using quadctl::PaperState;
 using quadctl::PlantInput;
 using quadctl::QuadrotorParameters;
 using quadctl::RigidBodyModel;
@@ -30,27 +31,25 @@ using quadctl::RigidBodyState;
 using quadctl::SimulationConfig;
 using quadctl::SmallAnglePdController;
 using quadctl::StateTransformationController;
+using quadctl::StateTransformationSo3Controller;
 using quadctl::TrajectorySample;
 
-/// The circle2160 scenario (docs/scenarios-and-metrics.md).
+/// The circle2160 scenario (paper/scenarios.hpp).
 template <class Scalar>
 AscendingCircle<Scalar> circle2160() {
-  return AscendingCircle<Scalar>::from_degrees(Scalar(2160), Scalar(20), Scalar(1), Scalar(0.1),
-                                               Scalar(0));
+  return quadctl::circle2160<Scalar>().trajectory;
 }
 
 /// Start state of the scenarios: at rest, level, at (0, 1, 0).
 template <class Scalar>
-PaperState<Scalar> start_state() {
-  PaperState<Scalar> x;
-  x.position = quadctl::Vector3<Scalar>(Scalar(0), Scalar(1), Scalar(0));
-  return x;
+EulerState<Scalar> start_state() {
+  return quadctl::circle2160<Scalar>().start;
 }
 
 /// What one control period of a circle2160 run looked like.
 template <class Scalar>
 struct Record {
-  PaperState<Scalar> state;            ///< plant state at t_k (paper form)
+  EulerState<Scalar> state;            ///< plant state at t_k (paper form)
   TrajectorySample<Scalar> reference;  ///< reference at t_k
   ControlOutput<Scalar> control;       ///< the controller's output at t_k
   PlantInput<Scalar> input;            ///< what the plant saw over the period
@@ -61,13 +60,13 @@ template <class Scalar, template <class> class Controller>
 std::vector<Record<Scalar>> record_run() {
   const QuadrotorParameters<Scalar> params;
   const PaperModel<Scalar> plant(params);
-  Controller<Scalar> controller(params, quadctl::ControllerConfig<Scalar>{});
+  Controller<Scalar> controller(params, typename Controller<Scalar>::Config{});
   const AscendingCircle<Scalar> trajectory = circle2160<Scalar>();
   std::vector<Record<Scalar>> records;
   records.reserve(2001);
   // The controller sees (state, reference) at t_k; the observer reports the state at t_{k+1}
   // with the output of the step at t_k, so keep the pair of the previous sample.
-  PaperState<Scalar> pending_state = start_state<Scalar>();
+  EulerState<Scalar> pending_state = start_state<Scalar>();
   TrajectorySample<Scalar> pending_ref = trajectory.sample(Scalar(0));
   auto observer = [&](const auto& sample) {
     Record<Scalar> r;
@@ -80,7 +79,7 @@ std::vector<Record<Scalar>> record_run() {
     pending_ref = *sample.reference;
     return true;
   };
-  PaperState<Scalar> x = start_state<Scalar>();
+  EulerState<Scalar> x = start_state<Scalar>();
   SimulationConfig<Scalar> config;
   quadctl::simulate(plant, controller, trajectory, x, config, observer);
   return records;
@@ -110,7 +109,7 @@ void BM_PaperModelDerivative(benchmark::State& state) {
   const PaperModel<Scalar> model{QuadrotorParameters<Scalar>{}};
   std::size_t i = 0;
   for (auto _ : state) {
-    PaperState<Scalar> dx = model.derivative(rec[i].state, rec[i].input);
+    EulerState<Scalar> dx = model.derivative(rec[i].state, rec[i].input);
     benchmark::DoNotOptimize(dx);
     i = next(i, rec.size());
   }
@@ -139,10 +138,10 @@ void BM_PaperModelRk4Step(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const PlantInput<Scalar>& in = rec[i].input;
-    const auto f = [&model, &in](Scalar /*t*/, const PaperState<Scalar>& s) noexcept {
+    const auto f = [&model, &in](Scalar /*t*/, const EulerState<Scalar>& s) noexcept {
       return model.derivative(s, in);
     };
-    PaperState<Scalar> x = quadctl::rk4_step(f, Scalar(0), rec[i].state, h);
+    EulerState<Scalar> x = quadctl::rk4_step(f, Scalar(0), rec[i].state, h);
     benchmark::DoNotOptimize(x);
     i = next(i, rec.size());
   }
@@ -175,7 +174,8 @@ void BM_RigidBodyModelRk4Step(benchmark::State& state) {
 template <class Scalar, template <class> class Controller>
 void BM_ControllerStep(benchmark::State& state) {
   const auto& rec = records<Scalar, Controller>();
-  Controller<Scalar> controller(QuadrotorParameters<Scalar>{}, quadctl::ControllerConfig<Scalar>{});
+  Controller<Scalar> controller(QuadrotorParameters<Scalar>{},
+                                typename Controller<Scalar>::Config{});
   ControlOutput<Scalar> out;
   std::size_t i = 0;
   for (auto _ : state) {
@@ -240,7 +240,7 @@ Scalar circle2160_run() {
   const PaperModel<Scalar> plant(params);
   StateTransformationController<Scalar> controller(params, quadctl::ControllerConfig<Scalar>{});
   const AscendingCircle<Scalar> trajectory = circle2160<Scalar>();
-  PaperState<Scalar> x = start_state<Scalar>();
+  EulerState<Scalar> x = start_state<Scalar>();
   const SimulationConfig<Scalar> config;
   quadctl::TrackingMetrics<Scalar> metrics(config.duration);
   quadctl::simulate(plant, controller, trajectory, x, config, [&metrics](const auto& s) {
@@ -299,6 +299,10 @@ BENCHMARK_TEMPLATE(BM_ControllerStep, double, StateTransformationController);
 BENCHMARK_TEMPLATE(BM_ControllerStep, float, StateTransformationController);
 BENCHMARK_TEMPLATE(BM_ControllerStep, double, SmallAnglePdController);
 BENCHMARK_TEMPLATE(BM_ControllerStep, float, SmallAnglePdController);
+BENCHMARK_TEMPLATE(BM_ControllerStep, double, StateTransformationSo3Controller);
+BENCHMARK_TEMPLATE(BM_ControllerStep, float, StateTransformationSo3Controller);
+BENCHMARK_TEMPLATE(BM_ControllerStep, double, GeometricController);
+BENCHMARK_TEMPLATE(BM_ControllerStep, float, GeometricController);
 BENCHMARK_TEMPLATE(BM_RotorSpeedsToInput, double);
 BENCHMARK_TEMPLATE(BM_RotorSpeedsToInput, float);
 BENCHMARK_TEMPLATE(BM_InputToRotorSpeeds, double);

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   quadctl::SimulationResult<double> result;
   for (int r = 0; r < repeats; ++r) {
     quadctl::StateTransformationControllerd controller(params, quadctl::ControllerConfigd{});
-    quadctl::PaperStated x;
+    quadctl::EulerStated x;
     x.position = quadctl::Vector3<double>(0.0, 1.0, 0.0);
     quadctl::TrackingMetrics<double> metrics(duration);
     const std::clock_t c0 = std::clock();
@@ -92,9 +92,11 @@ int main(int argc, char** argv) {
   std::printf("ns_per_period_median=%.1f run_ms_median=%.3f\n", median,
               median * static_cast<double>(result.periods_run) * 1e-6);
   std::printf("cpu_ns_per_period_median=%.1f\n", cpu_median);
-  std::printf("rms_error_m=%.6g steady_rms_error_m=%.6g max_error_m=%.6g saturated_steps=%lld\n",
-              summary.rms_error_m, summary.steady_rms_error_m, summary.max_error_m,
-              static_cast<long long>(summary.saturated_steps));
+  std::printf(
+      "rms_error_m=%.6g steady_rms_error_m=%.6g max_error_m=%.6g guarded_steps=%lld "
+      "error_steps=%lld\n",
+      summary.rms_error_m, summary.steady_rms_error_m, summary.max_error_m,
+      static_cast<long long>(summary.guarded_steps), static_cast<long long>(summary.error_steps));
   std::printf("max_rss_kib=%ld\n", max_rss_kib);
   return result.status == quadctl::SimulationStatus::kCompleted ? 0 : 3;
 }

@@ -120,9 +120,9 @@ TEST_F(CircleTrackingCli, SummaryHasEveryMetricAndTheScenario) {
   for (const char* key :
        {"\"controller\": \"saa-pd\"", "\"rms_error_m\"", "\"steady_rms_error_m\"",
         "\"max_error_m\"", "\"final_error_m\"", "\"max_ref_tilt_deg\"", "\"max_tilt_deg\"",
-        "\"max_thrust_N\"", "\"min_thrust_N\"", "\"saturated_steps\"", "\"degrees\": 720",
-        "\"duration\": 20", "\"radius\": 1", "\"climb_rate\": 0.1", "\"dt\": 0.01",
-        "\"model\": \"paper\""}) {
+        "\"max_thrust_N\"", "\"min_thrust_N\"", "\"guarded_steps\"", "\"error_steps\"",
+        "\"degrees\": 720", "\"duration\": 20", "\"radius\": 1", "\"climb_rate\": 0.1",
+        "\"dt\": 0.01", "\"model\": \"paper\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
   }
   EXPECT_EQ(json.front(), '{');
@@ -343,7 +343,7 @@ TEST_F(CircleTrackingCli, StandardOutputAsCsvGoesToTheStream) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("st-backstepping on the paper model"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.compare(0, 11, "t,x,y,z,x_d"), 0) << "the CSV, whole, comes first:\n" << r.out;
-  EXPECT_EQ(split_lines(r.out).size(), 201u + 10u) << "CSV header + 200 rows + the report";
+  EXPECT_EQ(split_lines(r.out).size(), 201u + 11u) << "CSV header + 200 rows + the report";
   struct stat st;
   ASSERT_EQ(::lstat(path("to_stdout").c_str(), &st), 0);
   EXPECT_TRUE(S_ISLNK(st.st_mode)) << "the link was replaced";

@@ -8,7 +8,7 @@
 /// -Werror. The script then checks that no double-precision helper (__aeabi_d*) is linked
 /// and prints the size of the controller's code.
 #include <quadctl/control/cascade_controller.hpp>
-#include <quadctl/model/rotor_map.hpp>
+#include <quadctl/vehicle/rotor_map.hpp>
 
 #include <cstdint>
 #include <new>
@@ -31,7 +31,7 @@ using Controller = quadctl::StateTransformationController<float>;
 
 // The controller's own code: named, non-inlined entry points, so that nm can size them.
 extern "C" __attribute__((noinline)) std::uint32_t quadctl_fw_step(
-    Controller& controller, const quadctl::PaperState<float>& x,
+    Controller& controller, const quadctl::EulerState<float>& x,
     const quadctl::TrajectorySample<float>& ref, quadctl::ControlOutput<float>& out) {
   return controller.step(x, ref, out).bits();
 }
@@ -83,7 +83,7 @@ extern "C" [[noreturn]] void firmware_main() {
   Controller* controller = reinterpret_cast<Controller*>(storage);
   quadctl_fw_construct(controller, params, config);
 
-  quadctl::PaperState<float> x;
+  quadctl::EulerState<float> x;
   quadctl::TrajectorySample<float> ref;
   quadctl::ControlOutput<float> out;
   quadctl::PlantInput<float> in;

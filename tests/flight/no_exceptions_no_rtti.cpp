@@ -33,10 +33,11 @@ void check(bool ok, const char* what, const char* scalar, const char* detail) {
 
 template <class Scalar>
 bool output_finite(const ControlOutput<Scalar>& o) {
-  return all_finite(o.input) && all_finite(o.requested_input) && all_finite(o.rotor_speed) &&
-         std::isfinite(o.omega_r) && all_finite(o.reference_euler) &&
+  return all_finite(o.achieved_input) && all_finite(o.requested_input) &&
+         all_finite(o.rotor_speed) && std::isfinite(o.omega_r) && all_finite(o.reference_euler) &&
          all_finite(o.reference_euler_rate) && all_finite(o.reference_euler_accel) &&
-         all_finite(o.errors) && all_finite(o.commanded_accel) && std::isfinite(o.collective_accel);
+         all_finite(o.errors.packed()) && all_finite(o.commanded_accel) &&
+         std::isfinite(o.collective_accel);
 }
 
 /// Observer: every sample's state and control must be finite.
@@ -59,9 +60,9 @@ void fly(const ControllerConfig<Scalar>& config, const char* scalar, const char*
   Controller controller(params, config);
   const AscendingCircle<Scalar> circle = AscendingCircle<Scalar>::from_degrees(
       Scalar(2160), Scalar(20), Scalar(1), Scalar(0.1), Scalar(0));
-  PaperState<Scalar> start;
+  EulerState<Scalar> start;
   start.position = Vector3<Scalar>(Scalar(0), Scalar(1), Scalar(0));
-  typename Model::State state = Model::from_paper_state(start);
+  typename Model::State state = Model::from_euler_state(start);
   SimulationConfig<Scalar> sim;
   sim.duration = Scalar(4);
   bool finite = true;
@@ -84,14 +85,14 @@ void guards_and_errors(const char* scalar) {
   const QuadrotorParameters<Scalar> params;
   StateTransformationController<Scalar> st(params, ControllerConfig<Scalar>{});
   SmallAnglePdController<Scalar> saa(params, ControllerConfig<Scalar>{});
-  PaperState<Scalar> states[4];
+  EulerState<Scalar> states[4];
   states[1].euler = Vector3<Scalar>(Scalar(1.4), Scalar(1.3), Scalar(0));
   states[1].euler_rate = Vector3<Scalar>(Scalar(9), Scalar(-9), Scalar(3));
   states[2].position.x() = std::numeric_limits<Scalar>::quiet_NaN();
   states[3].velocity.x() = std::numeric_limits<Scalar>::max();
   const TrajectorySample<Scalar> ref;
   ControlOutput<Scalar> out;
-  for (const PaperState<Scalar>& x : states) {
+  for (const EulerState<Scalar>& x : states) {
     st.step(x, ref, out);
     check(output_finite(out), "st step output finite", scalar, "guard/error state");
     saa.step(x, ref, out);

@@ -236,8 +236,8 @@ TEST(FlightNoHeapProbe, FixedSizeEigenDoesNotAllocate) {
 // States and references covering the nominal path, every guard and every error path.
 
 template <class Scalar>
-std::array<PaperState<Scalar>, 8> states() {
-  std::array<PaperState<Scalar>, 8> xs{};
+std::array<EulerState<Scalar>, 8> states() {
+  std::array<EulerState<Scalar>, 8> xs{};
   xs[0].position = Vector3<Scalar>(Scalar(0), Scalar(1), Scalar(0));  // circle start, at rest
   xs[1].position = Vector3<Scalar>(Scalar(0.1), Scalar(0.9), Scalar(0.05));
   xs[1].velocity = Vector3<Scalar>(Scalar(0.3), Scalar(-0.1), Scalar(0.1));
@@ -278,13 +278,13 @@ constexpr TorqueMapping kAllMappings[] = {TorqueMapping::kPaperModel, TorqueMapp
 /// reference) inside a probe; returns the union of the statuses.
 template <class Controller, class Scalar>
 std::uint32_t step_everything(Controller& controller, AllocationProbe& probe) {
-  const std::array<PaperState<Scalar>, 8> xs = states<Scalar>();
+  const std::array<EulerState<Scalar>, 8> xs = states<Scalar>();
   ControlOutput<Scalar> out;
   std::uint32_t seen = 0;
   for (int k = 0; k < 40; ++k) {
     TrajectorySample<Scalar> ref = circle_sample<Scalar>(Scalar(0.01) * static_cast<Scalar>(k));
     if (k == 39) ref.snap.x() = std::numeric_limits<Scalar>::quiet_NaN();
-    for (const PaperState<Scalar>& x : xs) {
+    for (const EulerState<Scalar>& x : xs) {
       seen |= controller.step(x, ref, out).bits();
       keep(out.rotor_speed(0));
     }
@@ -333,8 +333,8 @@ TYPED_TEST(FlightNoHeap, InvalidConfigurationStep) {
   SmallAnglePdController<Scalar> bad_config(QuadrotorParameters<Scalar>{}, config);
   ControlOutput<Scalar> out;
   const TrajectorySample<Scalar> ref = circle_sample<Scalar>(Scalar(0));
-  const Status a = bad_params.step(PaperState<Scalar>{}, ref, out);
-  const Status b = bad_config.step(PaperState<Scalar>{}, ref, out);
+  const Status a = bad_params.step(EulerState<Scalar>{}, ref, out);
+  const Status b = bad_config.step(EulerState<Scalar>{}, ref, out);
   const Validation va = bad_params.validation();
   const Validation vb = bad_config.validation();
   EXPECT_NO_HEAP(probe);
@@ -378,21 +378,21 @@ TYPED_TEST(FlightNoHeap, Rk4StepsOfBothModels) {
   PlantInput<Scalar> input;
   input.u = Vector4<Scalar>(Scalar(10), Scalar(0.01), Scalar(-0.02), Scalar(0.001));
   input.omega_r = Scalar(3);
-  const std::array<PaperState<Scalar>, 8> xs = states<Scalar>();
+  const std::array<EulerState<Scalar>, 8> xs = states<Scalar>();
   AllocationProbe probe;
-  for (const PaperState<Scalar>& x0 : xs) {
-    const auto fp_paper = [&paper, &input](Scalar /*t*/, const PaperState<Scalar>& s) noexcept {
+  for (const EulerState<Scalar>& x0 : xs) {
+    const auto fp_paper = [&paper, &input](Scalar /*t*/, const EulerState<Scalar>& s) noexcept {
       return paper.derivative(s, input);
     };
     const auto fp_rigid = [&rigid, &input](Scalar /*t*/, const RigidBodyState<Scalar>& s) noexcept {
       return rigid.derivative(s, input);
     };
-    const PaperState<Scalar> a = rk4_step(fp_paper, Scalar(0), x0, Scalar(0.01));
-    const PaperState<Scalar> b = rk4_integrate(fp_paper, Scalar(0), x0, Scalar(0.01), 4);
-    const RigidBodyState<Scalar> r0 = RigidBodyModel<Scalar>::from_paper_state(x0);
+    const EulerState<Scalar> a = rk4_step(fp_paper, Scalar(0), x0, Scalar(0.01));
+    const EulerState<Scalar> b = rk4_integrate(fp_paper, Scalar(0), x0, Scalar(0.01), 4);
+    const RigidBodyState<Scalar> r0 = RigidBodyModel<Scalar>::from_euler_state(x0);
     const RigidBodyState<Scalar> c = rk4_step(fp_rigid, Scalar(0), r0, Scalar(0.01));
     const RigidBodyState<Scalar> d = rk4_integrate(fp_rigid, Scalar(0), r0, Scalar(0.01), 4);
-    const PaperState<Scalar> back = RigidBodyModel<Scalar>::to_paper_state(d);
+    const EulerState<Scalar> back = RigidBodyModel<Scalar>::to_euler_state(d);
     keep(a.position(0));
     keep(b.position(0));
     keep(c.position(0));
@@ -438,9 +438,9 @@ void closed_loop_without_heap(const ControllerConfig<Scalar>& config) {
   Controller controller(params, config);
   const AscendingCircle<Scalar> circle = AscendingCircle<Scalar>::from_degrees(
       Scalar(2160), Scalar(20), Scalar(1), Scalar(0.1), Scalar(0));
-  PaperState<Scalar> start;
+  EulerState<Scalar> start;
   start.position = Vector3<Scalar>(Scalar(0), Scalar(1), Scalar(0));
-  typename Model::State state = Model::from_paper_state(start);
+  typename Model::State state = Model::from_euler_state(start);
   SimulationConfig<Scalar> sim;
   sim.duration = Scalar(1);
   sim.substeps = 2;

@@ -273,7 +273,7 @@ constexpr int kStateFields = 12;
 constexpr int kReferenceFields = 18;
 
 template <class S>
-S& state_field(quadctl::PaperState<S>& x, int i) noexcept {
+S& state_field(quadctl::EulerState<S>& x, int i) noexcept {
   quadctl::Vector3<S>* v[] = {&x.position, &x.velocity, &x.euler, &x.euler_rate};
   return (*v[(i / 3) % 4])(i % 3);
 }
@@ -355,7 +355,7 @@ struct Case {
   quadctl::ControllerConfig<S> config;
   int steps = 1;
   InputClass input_class[kMaxSteps] = {};
-  quadctl::PaperState<S> x[kMaxSteps];
+  quadctl::EulerState<S> x[kMaxSteps];
   quadctl::TrajectorySample<S> ref[kMaxSteps];
   RequestClass request_class = RequestClass::kPhysical;
   quadctl::Vector4<S> request = quadctl::Vector4<S>::Zero();
@@ -681,8 +681,8 @@ void decode_vector3(ByteReader& r, quadctl::Vector3<S>& v, S scale, bool bounded
 /// A state: bounded ones have |position| <= 10 m, |velocity| <= 5 m/s, |roll|, |pitch| up to
 /// 1.8 rad (beyond Assumption 1), yaw up to 9 rad, rates up to 10 rad/s.
 template <class S>
-quadctl::PaperState<S> decode_state(ByteReader& r, bool bounded) noexcept {
-  quadctl::PaperState<S> x;
+quadctl::EulerState<S> decode_state(ByteReader& r, bool bounded) noexcept {
+  quadctl::EulerState<S> x;
   decode_vector3(r, x.position, S(10), bounded);
   decode_vector3(r, x.velocity, S(5), bounded);
   decode_vector3(r, x.euler, S(1.8), bounded);
@@ -710,7 +710,7 @@ quadctl::TrajectorySample<S> decode_reference(ByteReader& r, bool bounded,
 /// Nominal flight: a point of an ascending circle (up to 3240° in 20 s, radius 0.2–2 m) and a
 /// state close to it (0.3 m, 0.3 m/s, 0.1 rad, 0.3 rad/s).
 template <class S>
-void decode_nominal_circle(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_nominal_circle(ByteReader& r, quadctl::EulerState<S>& x,
                            quadctl::TrajectorySample<S>& ref) noexcept {
   const S unit = static_cast<S>(r.u16()) / S(65535);
   quadctl::AscendingCircle<S> circle = quadctl::AscendingCircle<S>::from_degrees(
@@ -733,7 +733,7 @@ void decode_nominal_circle(ByteReader& r, quadctl::PaperState<S>& x,
 /// Wide random: positions to 1 km, velocities to 100 m/s, roll/pitch to 1.8 rad, yaw to 50 rad,
 /// rates to 100 rad/s; reference derivatives to 100 m/s², 1e3 m/s³, 1e4 m/s⁴.
 template <class S>
-void decode_wide(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_wide(ByteReader& r, quadctl::EulerState<S>& x,
                  quadctl::TrajectorySample<S>& ref) noexcept {
   decode_vector3(r, x.position, S(1e3), true);
   decode_vector3(r, x.velocity, S(1e2), true);
@@ -797,12 +797,12 @@ S yaw_edge(ByteReader& r) noexcept {
 
 /// Hover-like base: at rest near the origin, or a nominal circle point.
 template <class S>
-void decode_base(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_base(ByteReader& r, quadctl::EulerState<S>& x,
                  quadctl::TrajectorySample<S>& ref) noexcept {
   if ((r.byte() & 1u) != 0u) {
     decode_nominal_circle(r, x, ref);
   } else {
-    x = quadctl::PaperState<S>{};
+    x = quadctl::EulerState<S>{};
     ref = quadctl::TrajectorySample<S>{};
     for (int i = 0; i < 3; ++i) {
       x.position(i) = bounded_value(r, S(0.5));
@@ -812,7 +812,7 @@ void decode_base(ByteReader& r, quadctl::PaperState<S>& x,
 }
 
 template <class S>
-void decode_angle_edges(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_angle_edges(ByteReader& r, quadctl::EulerState<S>& x,
                         quadctl::TrajectorySample<S>& ref) noexcept {
   decode_base(r, x, ref);
   const std::uint8_t sel = r.byte();
@@ -830,7 +830,7 @@ void decode_angle_edges(ByteReader& r, quadctl::PaperState<S>& x,
 /// z̈_d = −g + δ for δ at and around 0, ±the floor, subnormals, ±eps, down to −1e3.
 template <class S>
 void decode_collective_edges(ByteReader& r, const quadctl::QuadrotorParameters<S>& p,
-                             const quadctl::ControllerConfig<S>& c, quadctl::PaperState<S>& x,
+                             const quadctl::ControllerConfig<S>& c, quadctl::EulerState<S>& x,
                              quadctl::TrajectorySample<S>& ref) noexcept {
   using L = std::numeric_limits<S>;
   decode_base(r, x, ref);
@@ -875,10 +875,10 @@ void decode_collective_edges(ByteReader& r, const quadctl::QuadrotorParameters<S
 /// magnitude log-uniform in [1e3, 1e307] (double) or [1e3, 3e37] (float), one case in four up
 /// to the largest finite value; one case in eight an exact vector of the known reproducers.
 template <class S>
-void decode_huge_derivatives(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_huge_derivatives(ByteReader& r, quadctl::EulerState<S>& x,
                              quadctl::TrajectorySample<S>& ref) noexcept {
   using L = std::numeric_limits<S>;
-  x = quadctl::PaperState<S>{};
+  x = quadctl::EulerState<S>{};
   ref = quadctl::TrajectorySample<S>{};
   const std::uint8_t sel = r.byte();
   const bool dbl = sizeof(S) == 8;
@@ -920,14 +920,14 @@ void decode_huge_derivatives(ByteReader& r, quadctl::PaperState<S>& x,
 }
 
 template <class S>
-void decode_log_uniform(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_log_uniform(ByteReader& r, quadctl::EulerState<S>& x,
                         quadctl::TrajectorySample<S>& ref) noexcept {
   for (int i = 0; i < kStateFields; ++i) state_field(x, i) = log_uniform_any<S>(r);
   for (int i = 0; i < kReferenceFields; ++i) reference_field(ref, i) = log_uniform_any<S>(r);
 }
 
 template <class S>
-void decode_raw(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_raw(ByteReader& r, quadctl::EulerState<S>& x,
                 quadctl::TrajectorySample<S>& ref) noexcept {
   for (int i = 0; i < kStateFields; ++i) state_field(x, i) = raw_value<S>(r);
   for (int i = 0; i < kReferenceFields; ++i) reference_field(ref, i) = raw_value<S>(r);
@@ -936,7 +936,7 @@ void decode_raw(ByteReader& r, quadctl::PaperState<S>& x,
 /// Special values in 1–4 fields of a nominal or wide case (one time in four the old mix:
 /// every field one time in five special).
 template <class S>
-void decode_special(ByteReader& r, quadctl::PaperState<S>& x,
+void decode_special(ByteReader& r, quadctl::EulerState<S>& x,
                     quadctl::TrajectorySample<S>& ref) noexcept {
   const std::uint8_t sel = r.byte();
   if ((sel & 3u) == 0u) {
@@ -976,7 +976,7 @@ inline InputClass decode_input_class(std::uint8_t sel) noexcept {
 }
 
 template <class S>
-void decode_input(ByteReader& r, InputClass k, const Case<S>& c, quadctl::PaperState<S>& x,
+void decode_input(ByteReader& r, InputClass k, const Case<S>& c, quadctl::EulerState<S>& x,
                   quadctl::TrajectorySample<S>& ref) noexcept {
   switch (k) {
     case InputClass::kNominalCircle:
@@ -1162,7 +1162,7 @@ void known_case(int k, Case<S>& c) noexcept {
   c.steps = 1;
   c.input_class[0] = InputClass::kKnown;
   quadctl::QuadrotorParameters<S>& p = c.params;
-  quadctl::PaperState<S>& x = c.x[0];
+  quadctl::EulerState<S>& x = c.x[0];
   quadctl::TrajectorySample<S>& ref = c.ref[0];
   x.position.y() = S(1);
   ref.position.y() = S(1);
@@ -1485,19 +1485,20 @@ struct Verdict {
 template <class S>
 bool output_finite(const quadctl::ControlOutput<S>& o) noexcept {
   using quadctl::all_finite;
-  return all_finite(o.input) && all_finite(o.requested_input) && all_finite(o.rotor_speed) &&
-         std::isfinite(o.omega_r) && all_finite(o.reference_euler) &&
+  return all_finite(o.achieved_input) && all_finite(o.requested_input) &&
+         all_finite(o.rotor_speed) && std::isfinite(o.omega_r) && all_finite(o.reference_euler) &&
          all_finite(o.reference_euler_rate) && all_finite(o.reference_euler_accel) &&
-         all_finite(o.errors) && all_finite(o.commanded_accel) && std::isfinite(o.collective_accel);
+         all_finite(o.errors.packed()) && all_finite(o.commanded_accel) &&
+         std::isfinite(o.collective_accel);
 }
 
 /// Every floating-point field of the output is +0 or −0.
 template <class S>
 bool output_all_zero(const quadctl::ControlOutput<S>& o) noexcept {
   const auto z = [](const auto& v) { return (v.array() == S(0)).all(); };
-  return z(o.input) && z(o.requested_input) && z(o.rotor_speed) && o.omega_r == S(0) &&
+  return z(o.achieved_input) && z(o.requested_input) && z(o.rotor_speed) && o.omega_r == S(0) &&
          z(o.reference_euler) && z(o.reference_euler_rate) && z(o.reference_euler_accel) &&
-         z(o.errors) && z(o.commanded_accel) && o.collective_accel == S(0);
+         z(o.errors.packed()) && z(o.commanded_accel) && o.collective_accel == S(0);
 }
 
 /// Rotor speeds lie in [min_rotor_speed, max_rotor_speed] exactly, and are finite.
@@ -1718,11 +1719,11 @@ struct StepContext {
 
 /// State and reference finite and every field within 1e6 in magnitude.
 template <class S>
-bool physically_sized(const quadctl::PaperState<S>& x,
+bool physically_sized(const quadctl::EulerState<S>& x,
                       const quadctl::TrajectorySample<S>& ref) noexcept {
   if (!x.is_finite() || !ref.is_finite()) return false;
   const W lim = W(1e6);
-  quadctl::PaperState<S> xc = x;
+  quadctl::EulerState<S> xc = x;
   quadctl::TrajectorySample<S> rc = ref;
   for (int i = 0; i < kStateFields; ++i)
     if (std::abs(wd(state_field(xc, i))) > lim) return false;
@@ -1733,7 +1734,7 @@ bool physically_sized(const quadctl::PaperState<S>& x,
 
 /// Properties of one controller step.
 template <class S, class Law>
-void check_step(const quadctl::CascadeController<S, Law>& ctl, const quadctl::PaperState<S>& x,
+void check_step(const quadctl::CascadeController<S, Law>& ctl, const quadctl::EulerState<S>& x,
                 const quadctl::TrajectorySample<S>& ref, const quadctl::ControlOutput<S>& o,
                 quadctl::Status returned, const StepContext& ctx, Verdict& v) noexcept {
   using quadctl::Status;
@@ -1762,10 +1763,11 @@ void check_step(const quadctl::CascadeController<S, Law>& ctl, const quadctl::Pa
            "step: rotor speed non-finite or outside [min_rotor_speed, max_rotor_speed]");
   {
     const quadctl::PlantInput<S> fwd = quadctl::rotor_speeds_to_input(p, o.rotor_speed);
-    const Allocation<S> a(p, o.input);
+    const Allocation<S> a(p, o.achieved_input);
     bool same =
         std::abs(wd(o.omega_r) - wd(fwd.omega_r)) <= kUlps * eps * W(4) * wd(p.max_rotor_speed);
-    for (int i = 0; i < 4; ++i) same = same && std::abs(wd(o.input(i)) - wd(fwd.u(i))) <= a.tol[i];
+    for (int i = 0; i < 4; ++i)
+      same = same && std::abs(wd(o.achieved_input(i)) - wd(fwd.u(i))) <= a.tol[i];
     v.expect(kInputIsSpeedsInput, same, "step: input/omega_r are not what the rotor speeds give");
   }
   const bool x_finite = x.is_finite();
@@ -1789,9 +1791,9 @@ void check_step(const quadctl::CascadeController<S, Law>& ctl, const quadctl::Pa
     const Vector4<S> hover(p.mass * p.gravity, S(0), S(0), S(0));
     const quadctl::RotorCommand<S> fb = quadctl::input_to_rotor_speeds(p, hover);
     v.expect(kErrorFallback,
-             o.requested_input == hover && o.rotor_speed == fb.speed && o.input == fb.achieved.u &&
-                 o.omega_r == fb.achieved.omega_r && o.collective_accel == p.gravity &&
-                 o.commanded_accel.isZero(S(0)),
+             o.requested_input == hover && o.rotor_speed == fb.speed &&
+                 o.achieved_input == fb.achieved.u && o.omega_r == fb.achieved.omega_r &&
+                 o.collective_accel == p.gravity && o.commanded_accel.isZero(S(0)),
              "step: error flag set but the output is not the documented fallback");
     v.expect(kErrorFallback, output_finite(o) && speeds_within_limits(p, o.rotor_speed),
              "step: fallback not finite or rotor speeds outside the limits");
@@ -1829,7 +1831,7 @@ void check_step(const quadctl::CascadeController<S, Law>& ctl, const quadctl::Pa
                kUlps * eps * (wd(o.collective_accel) + wd(p.gravity)) + kUlps * dmin,
            "step: commanded_accel.z differs from collective_accel - g");
   v.expect(kStatusConsistent,
-           std::abs(wd(o.errors(0)) - ez) <= kUlps * eps * std::abs(ez) + kUlps * dmin,
+           std::abs(wd(o.errors.altitude) - ez) <= kUlps * eps * std::abs(ez) + kUlps * dmin,
            "step: e1 is not z - z_d");
   // Thrust law and the tilt-compensation guard: u1 = m ũ1 / max(cos φ cos θ, min_tilt_cosine),
   // capped at the rotors' maximum thrust (never below m ũ1), the flag set when either acted.
@@ -2009,7 +2011,7 @@ void check_step(const quadctl::CascadeController<S, Law>& ctl, const quadctl::Pa
 /// physically sized input).
 template <class S, class Law>
 const char* check_step(const quadctl::CascadeController<S, Law>& ctl,
-                       const quadctl::PaperState<S>& x, const quadctl::TrajectorySample<S>& ref,
+                       const quadctl::EulerState<S>& x, const quadctl::TrajectorySample<S>& ref,
                        const quadctl::ControlOutput<S>& o, quadctl::Status returned,
                        bool bounded_inputs) noexcept {
   Verdict v;

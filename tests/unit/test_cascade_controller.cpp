@@ -11,8 +11,9 @@
 #include "unit/test_support.hpp"
 
 #include <quadctl/control/cascade_controller.hpp>
-#include <quadctl/model/paper_model.hpp>
 #include <quadctl/model/rigid_body_model.hpp>
+#include <quadctl/paper/paper_model.hpp>
+#include <quadctl/paper/small_angle_law.hpp>
 #include <quadctl/simulation/closed_loop.hpp>
 #include <quadctl/trajectory/hover.hpp>
 
@@ -26,7 +27,7 @@ namespace {
 
 using quadctl::ControllerConfig;
 using quadctl::ControlOutput;
-using quadctl::PaperState;
+using quadctl::EulerState;
 using quadctl::QuadrotorParameters;
 using quadctl::Status;
 using quadctl::StatusFlag;
@@ -51,7 +52,7 @@ template <class S>
     }
     return true;
   };
-  if (!finite(o.input)) return ::testing::AssertionFailure() << "input not finite";
+  if (!finite(o.achieved_input)) return ::testing::AssertionFailure() << "input not finite";
   if (!finite(o.requested_input))
     return ::testing::AssertionFailure() << "requested_input not finite";
   if (!finite(o.rotor_speed)) return ::testing::AssertionFailure() << "rotor_speed not finite";
@@ -62,7 +63,7 @@ template <class S>
     return ::testing::AssertionFailure() << "reference_euler_rate not finite";
   if (!finite(o.reference_euler_accel))
     return ::testing::AssertionFailure() << "reference_euler_accel not finite";
-  if (!finite(o.errors)) return ::testing::AssertionFailure() << "errors not finite";
+  if (!finite(o.errors.packed())) return ::testing::AssertionFailure() << "errors not finite";
   if (!finite(o.commanded_accel))
     return ::testing::AssertionFailure() << "commanded_accel not finite";
   if (!std::isfinite(o.collective_accel))
@@ -79,8 +80,9 @@ template <class S>
   S sum_sq = S(0);
   for (int i = 0; i < 4; ++i) sum_sq += o.rotor_speed(i) * o.rotor_speed(i);
   const S u1 = p.thrust_factor * sum_sq;
-  if (!(std::abs(o.input(0) - u1) <= S(1e-4) * u1))
-    return ::testing::AssertionFailure() << "input(0) " << o.input(0) << " != b ΣΩ² " << u1;
+  if (!(std::abs(o.achieved_input(0) - u1) <= S(1e-4) * u1))
+    return ::testing::AssertionFailure()
+           << "input(0) " << o.achieved_input(0) << " != b ΣΩ² " << u1;
   return ::testing::AssertionSuccess();
 }
 
@@ -119,10 +121,10 @@ HoverRun<S> hover_run(Controller& ctl, S start_roll, S start_pitch, S start_yaw,
   quadctl::Hover<S> hover;
   hover.position = Vector3<S>(S(1), S(2), S(5));
   hover.yaw = ref_yaw;
-  PaperState<S> x0;
+  EulerState<S> x0;
   x0.position = hover.position + Vector3<S>(S(3), S(-3), S(-3));
   x0.euler = Vector3<S>(start_roll, start_pitch, start_yaw);
-  typename Model::State state = Model::from_paper_state(x0);
+  typename Model::State state = Model::from_euler_state(x0);
   quadctl::SimulationConfig<S> sc;
   sc.duration = duration;
   sc.control_period = S(0.01);
@@ -135,7 +137,7 @@ HoverRun<S> hover_run(Controller& ctl, S start_roll, S start_pitch, S start_yaw,
     return true;
   };
   r.status = quadctl::simulate(model, ctl, hover, state, sc, observer).status;
-  const PaperState<S> xf = Model::to_paper_state(state);
+  const EulerState<S> xf = Model::to_euler_state(state);
   r.final_position_error = (xf.position - hover.position).norm();
   r.final_yaw_error = quadctl::wrap_angle(xf.euler.z() - ref_yaw);
   r.final_tilt = std::max(std::abs(xf.euler.x()), std::abs(xf.euler.y()));
@@ -237,7 +239,7 @@ class CascadeGuards : public ::testing::Test {
   ControllerConfig<S> c_{};
 
   template <class Law>
-  ControlOutput<S> step_with(const PaperState<S>& x, const TrajectorySample<S>& r,
+  ControlOutput<S> step_with(const EulerState<S>& x, const TrajectorySample<S>& r,
                              const ControllerConfig<S>& c) {
     quadctl::CascadeController<S, Law> ctl(p_, c);
     ControlOutput<S> out;
@@ -245,10 +247,10 @@ class CascadeGuards : public ::testing::Test {
     EXPECT_EQ(returned, out.status);
     return out;
   }
-  ControlOutput<S> st(const PaperState<S>& x, const TrajectorySample<S>& r) {
+  ControlOutput<S> st(const EulerState<S>& x, const TrajectorySample<S>& r) {
     return step_with<quadctl::StateTransformationLaw>(x, r, c_);
   }
-  ControlOutput<S> saa(const PaperState<S>& x, const TrajectorySample<S>& r) {
+  ControlOutput<S> saa(const EulerState<S>& x, const TrajectorySample<S>& r) {
     return step_with<quadctl::SmallAngleLaw>(x, r, c_);
   }
   /// Hover rotor speed √(m g/(4 b)) [rad/s], by hand.
@@ -259,7 +261,7 @@ class CascadeGuards : public ::testing::Test {
     EXPECT_NEAR(o.requested_input(0), p_.mass * p_.gravity, S(1e-5) * p_.mass * p_.gravity);
     EXPECT_EQ(o.requested_input.template tail<3>(), Vector3<S>::Zero());
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(o.rotor_speed(i), hover_speed(), S(1e-3));
-    EXPECT_NEAR(o.input(0), p_.mass * p_.gravity, S(1e-4) * p_.mass * p_.gravity);
+    EXPECT_NEAR(o.achieved_input(0), p_.mass * p_.gravity, S(1e-4) * p_.mass * p_.gravity);
     EXPECT_NEAR(o.collective_accel, p_.gravity, S(1e-6) * p_.gravity);
     EXPECT_EQ(o.commanded_accel, Vector3<S>::Zero());
     EXPECT_TRUE(sane(o, p_));
@@ -279,7 +281,7 @@ TYPED_TEST(CascadeGuards, TiltNearNinetyDegreesInState) {
        {Vector3<S>(S(0), deg(S(89)), S(0)), Vector3<S>(deg(S(89.99)), S(0), S(1)),
         Vector3<S>(deg(S(-60)), deg(S(61)), S(-2))}) {
     SCOPED_TRACE(::testing::Message() << "euler " << euler.transpose());
-    PaperState<S> x;
+    EulerState<S> x;
     x.euler = euler;
     const ControlOutput<S> o = this->st(x, ref);
     EXPECT_TRUE(sane(o, this->p_));
@@ -291,8 +293,8 @@ TYPED_TEST(CascadeGuards, TiltNearNinetyDegreesInState) {
     const S expected_u1 =
         std::min(compensated, std::max(this->p_.mass * o.collective_accel, this->p_.max_thrust()));
     EXPECT_NEAR(o.requested_input(0), expected_u1, S(1e-5) * expected_u1);
-    EXPECT_LE(o.input(0), S(4) * this->p_.thrust_factor * this->p_.max_rotor_speed *
-                              this->p_.max_rotor_speed * (S(1) + S(1e-5)));
+    EXPECT_LE(o.achieved_input(0), S(4) * this->p_.thrust_factor * this->p_.max_rotor_speed *
+                                       this->p_.max_rotor_speed * (S(1) + S(1e-5)));
     EXPECT_LE(o.requested_input(0), this->p_.max_thrust() * (S(1) + S(1e-6)));
     const ControlOutput<S> b = this->saa(x, ref);
     EXPECT_TRUE(sane(b, this->p_));
@@ -313,7 +315,7 @@ TYPED_TEST(CascadeGuards, AttitudeAtAndBeyondNinetyDegrees) {
         Vector3<S>(deg(S(-120)), deg(S(100)), S(3)), Vector3<S>(S(0), S(3.14159), S(0)),
         Vector3<S>(S(50), S(-40), S(1e4))}) {
     SCOPED_TRACE(::testing::Message() << "euler " << euler.transpose());
-    PaperState<S> x;
+    EulerState<S> x;
     x.euler = euler;
     x.euler_rate = Vector3<S>(S(3), S(-2), S(1));
     for (const ControlOutput<S>& o : {this->st(x, ref), this->saa(x, ref)}) {
@@ -339,24 +341,24 @@ TYPED_TEST(CascadeGuards, AttitudeAtAndBeyondNinetyDegrees) {
 // |a_h| ≤ ũ1 tan(max_reference_tilt).
 TYPED_TEST(CascadeGuards, CollectiveFloorForNonPositiveCollective) {
   using S = TypeParam;
-  std::vector<std::pair<PaperState<S>, TrajectorySample<S>>> cases;
+  std::vector<std::pair<EulerState<S>, TrajectorySample<S>>> cases;
   {
-    PaperState<S> x;
+    EulerState<S> x;
     x.position = Vector3<S>(S(0), S(0), S(100));
     cases.push_back({x, TrajectorySample<S>{}});
   }
   {
     TrajectorySample<S> r;
     r.acceleration.z() = S(-50);
-    cases.push_back({PaperState<S>{}, r});
+    cases.push_back({EulerState<S>{}, r});
   }
   {
     TrajectorySample<S> r;
     r.acceleration.z() = -this->p_.gravity;
-    cases.push_back({PaperState<S>{}, r});
+    cases.push_back({EulerState<S>{}, r});
   }
   {
-    PaperState<S> x;
+    EulerState<S> x;
     x.position = Vector3<S>(S(2), S(-1), S(100));
     x.velocity = Vector3<S>(S(0), S(0), S(10));
     cases.push_back({x, TrajectorySample<S>{}});
@@ -388,12 +390,12 @@ TYPED_TEST(CascadeGuards, ThrustSaturationForReferenceFarAbove) {
   using S = TypeParam;
   TrajectorySample<S> r;
   r.position.z() = S(1000);
-  for (const ControlOutput<S>& o : {this->st(PaperState<S>{}, r), this->saa(PaperState<S>{}, r)}) {
+  for (const ControlOutput<S>& o : {this->st(EulerState<S>{}, r), this->saa(EulerState<S>{}, r)}) {
     EXPECT_TRUE(sane(o, this->p_));
     EXPECT_TRUE(o.status.has(StatusFlag::kThrustSaturated)) << flags(o.status);
     EXPECT_FALSE(o.status.has(StatusFlag::kCollectiveAccelerationFloor));
     EXPECT_NEAR(o.collective_accel, this->p_.gravity + S(5000), S(1e-3));
-    EXPECT_NEAR(o.input(0), this->p_.max_thrust(), S(1e-5) * this->p_.max_thrust());
+    EXPECT_NEAR(o.achieved_input(0), this->p_.max_thrust(), S(1e-5) * this->p_.max_thrust());
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(o.rotor_speed(i), this->p_.max_rotor_speed, S(1e-3));
   }
 }
@@ -409,7 +411,7 @@ TYPED_TEST(CascadeGuards, ReferenceTiltLimitAndTorqueSaturation) {
     SCOPED_TRACE(::testing::Message() << "offset " << offset.transpose());
     TrajectorySample<S> r;
     r.position = offset;
-    const ControlOutput<S> o = this->st(PaperState<S>{}, r);
+    const ControlOutput<S> o = this->st(EulerState<S>{}, r);
     EXPECT_TRUE(sane(o, this->p_));
     EXPECT_TRUE(o.status.has(StatusFlag::kReferenceTiltLimited)) << flags(o.status);
     const S slack = S(1e-5);
@@ -425,7 +427,7 @@ TYPED_TEST(CascadeGuards, ReferenceTiltLimitAndTorqueSaturation) {
     // Limited: no feed-forward of the reference-angle derivatives (documented).
     EXPECT_EQ(o.reference_euler_rate.template head<2>(), quadctl::Vector2<S>::Zero());
 
-    const ControlOutput<S> b = this->saa(PaperState<S>{}, r);
+    const ControlOutput<S> b = this->saa(EulerState<S>{}, r);
     EXPECT_TRUE(sane(b, this->p_));
     EXPECT_TRUE(b.status.has(StatusFlag::kReferenceTiltLimited)) << flags(b.status);
     const S saa_limit = this->p_.gravity * max_tilt;
@@ -443,7 +445,7 @@ TYPED_TEST(CascadeGuards, ReferenceTiltLimitAndTorqueSaturation) {
 // priority, so the thrust rises from hover to leave room for it (kThrustSaturated).
 TYPED_TEST(CascadeGuards, RollPitchTorqueSaturationKeepsDirection) {
   using S = TypeParam;
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler_rate = Vector3<S>(S(30), S(-40), S(0));
   const ControlOutput<S> o = this->st(x, TrajectorySample<S>{});
   EXPECT_TRUE(sane(o, this->p_));
@@ -452,16 +454,19 @@ TYPED_TEST(CascadeGuards, RollPitchTorqueSaturationKeepsDirection) {
   EXPECT_NEAR(o.requested_input(1), this->p_.inertia_xx * S(-720), S(1e-4));
   EXPECT_NEAR(o.requested_input(2), this->p_.inertia_yy * S(960), S(1e-4));
   // Direction kept: (u2, u3) achieved ∥ requested (2-D cross product ≈ 0), smaller, same sign.
-  const S cross = o.input(1) * o.requested_input(2) - o.input(2) * o.requested_input(1);
+  const S cross =
+      o.achieved_input(1) * o.requested_input(2) - o.achieved_input(2) * o.requested_input(1);
   EXPECT_NEAR(cross, S(0), S(1e-4) * o.requested_input.template segment<2>(1).squaredNorm());
-  EXPECT_LT(o.input.template segment<2>(1).norm(), o.requested_input.template segment<2>(1).norm());
-  EXPECT_GT(o.input.template segment<2>(1).dot(o.requested_input.template segment<2>(1)), S(0));
+  EXPECT_LT(o.achieved_input.template segment<2>(1).norm(),
+            o.requested_input.template segment<2>(1).norm());
+  EXPECT_GT(o.achieved_input.template segment<2>(1).dot(o.requested_input.template segment<2>(1)),
+            S(0));
   // The pitch torque gets the whole span l b (Ω_max² − Ω_min²).
   const S span = this->p_.arm_length * this->p_.thrust_factor *
                  (this->p_.max_rotor_speed * this->p_.max_rotor_speed -
                   this->p_.min_rotor_speed * this->p_.min_rotor_speed);
-  EXPECT_NEAR(o.input(2), span, S(1e-4) * span);
-  EXPECT_GT(o.input(0), this->p_.mass * this->p_.gravity);
+  EXPECT_NEAR(o.achieved_input(2), span, S(1e-4) * span);
+  EXPECT_GT(o.achieved_input(0), this->p_.mass * this->p_.gravity);
 }
 
 // Yaw error of 3 rad: ψ̈_des = −k12 e12 − k11 ė11 − e11 = (1 + k11 k12) · 3 = 111 rad/s²,
@@ -471,14 +476,14 @@ TYPED_TEST(CascadeGuards, YawTorqueSaturation) {
   using S = TypeParam;
   TrajectorySample<S> r;
   r.yaw = S(3);
-  const ControlOutput<S> o = this->st(PaperState<S>{}, r);
+  const ControlOutput<S> o = this->st(EulerState<S>{}, r);
   EXPECT_TRUE(sane(o, this->p_));
   EXPECT_TRUE(o.status.has(StatusFlag::kYawTorqueSaturated)) << flags(o.status);
   EXPECT_FALSE(o.status.has(StatusFlag::kThrustSaturated)) << flags(o.status);
   EXPECT_NEAR(o.requested_input(3), this->p_.inertia_zz * S(111), S(1e-5));
-  EXPECT_LT(std::abs(o.input(3)), std::abs(o.requested_input(3)));
-  EXPECT_GT(o.input(3), S(0));  // clamped, same sign
-  EXPECT_NEAR(o.input(0), this->p_.mass * this->p_.gravity, S(1e-4));
+  EXPECT_LT(std::abs(o.achieved_input(3)), std::abs(o.requested_input(3)));
+  EXPECT_GT(o.achieved_input(3), S(0));  // clamped, same sign
+  EXPECT_NEAR(o.achieved_input(0), this->p_.mass * this->p_.gravity, S(1e-4));
 }
 
 // NaN, +Inf and −Inf in each of the 12 state coefficients and each of the 18 reference
@@ -490,7 +495,7 @@ TYPED_TEST(CascadeGuards, NonFiniteStateAndReferenceGiveFallback) {
   for (S bad : bad_values) {
     for (int i = 0; i < 12; ++i) {
       SCOPED_TRACE(::testing::Message() << "state coefficient " << i << " = " << bad);
-      PaperState<S> x;
+      EulerState<S> x;
       x.position = Vector3<S>(S(0.5), S(-0.5), S(1));
       Vector3<S>* parts[] = {&x.position, &x.velocity, &x.euler, &x.euler_rate};
       (*parts[i / 3])(i % 3) = bad;
@@ -516,7 +521,7 @@ TYPED_TEST(CascadeGuards, NonFiniteStateAndReferenceGiveFallback) {
         r.yaw_acceleration = bad;
       }
       for (const ControlOutput<S>& o :
-           {this->st(PaperState<S>{}, r), this->saa(PaperState<S>{}, r)}) {
+           {this->st(EulerState<S>{}, r), this->saa(EulerState<S>{}, r)}) {
         EXPECT_TRUE(o.status.has(StatusFlag::kNonFiniteReference)) << flags(o.status);
         EXPECT_FALSE(o.status.has(StatusFlag::kNonFiniteState)) << flags(o.status);
         this->expect_fallback(o);
@@ -524,7 +529,7 @@ TYPED_TEST(CascadeGuards, NonFiniteStateAndReferenceGiveFallback) {
     }
   }
   // Both non-finite: both error flags and the fallback.
-  PaperState<S> x;
+  EulerState<S> x;
   x.velocity.y() = std::numeric_limits<S>::quiet_NaN();
   TrajectorySample<S> r;
   r.jerk.x() = std::numeric_limits<S>::infinity();
@@ -547,18 +552,18 @@ TYPED_TEST(CascadeGuards, RecoversAfterNonFiniteAndOverflowingInputs) {
     c.derivatives = option;
     quadctl::StateTransformationController<S> ctl(this->p_, c);
     quadctl::StateTransformationController<S> fresh(this->p_, c);
-    PaperState<S> good;
+    EulerState<S> good;
     good.position = Vector3<S>(S(0.3), S(-0.2), S(0.1));
     TrajectorySample<S> ref;
     ControlOutput<S> o, expected;
     // A valid step first (the command filter is then running), then two bad ones.
     ctl.step(good, ref, o);
     EXPECT_TRUE(o.status.ok()) << flags(o.status);
-    PaperState<S> nan_state = good;
+    EulerState<S> nan_state = good;
     nan_state.euler.y() = std::numeric_limits<S>::quiet_NaN();
     ctl.step(nan_state, ref, o);
     EXPECT_TRUE(o.status.has(StatusFlag::kNonFiniteState));
-    PaperState<S> huge = good;
+    EulerState<S> huge = good;
     huge.position.x() = overflow;  // finite state, overflowing intermediate (5 k_p e)
     ctl.step(huge, ref, o);
     EXPECT_TRUE(sane(o, this->p_)) << flags(o.status);
@@ -582,7 +587,7 @@ TYPED_TEST(CascadeGuards, HugeErrorsGiveFiniteBoundedOutput) {
   for (S big : {S(1e6), S(-1e6), S(1e30), S(-1e30)}) {
     for (int i = 0; i < 27; ++i) {
       SCOPED_TRACE(::testing::Message() << "coefficient " << i << " = " << big);
-      PaperState<S> x;
+      EulerState<S> x;
       TrajectorySample<S> r;
       Vector3<S>* parts[] = {&x.position,     &x.velocity, &x.euler_rate, &r.position, &r.velocity,
                              &r.acceleration, &r.jerk,     &r.snap,       &x.euler};
@@ -604,7 +609,7 @@ TYPED_TEST(CascadeGuards, HugeErrorsGiveFiniteBoundedOutput) {
     }
   }
   // The 1e30-m position error specifically: tilt limit and collective floor both act.
-  PaperState<S> x;
+  EulerState<S> x;
   x.position = Vector3<S>(S(1e30), S(1e30), S(1e30));
   const ControlOutput<S> o = this->st(x, TrajectorySample<S>{});
   EXPECT_TRUE(sane(o, this->p_));
@@ -635,11 +640,11 @@ void expect_rejected(const ControllerConfig<S>& c, const std::string& field) {
     if (law == 0) {
       quadctl::StateTransformationController<S> ctl(QuadrotorParameters<S>{}, c);
       controller_field = ctl.validation().field;
-      s = ctl.step(PaperState<S>{}, TrajectorySample<S>{}, o);
+      s = ctl.step(EulerState<S>{}, TrajectorySample<S>{}, o);
     } else {
       quadctl::SmallAnglePdController<S> ctl(QuadrotorParameters<S>{}, c);
       controller_field = ctl.validation().field;
-      s = ctl.step(PaperState<S>{}, TrajectorySample<S>{}, o);
+      s = ctl.step(EulerState<S>{}, TrajectorySample<S>{}, o);
     }
     EXPECT_EQ(controller_field, field);
     EXPECT_TRUE(s.has(StatusFlag::kInvalidConfiguration)) << field;
@@ -648,9 +653,9 @@ void expect_rejected(const ControllerConfig<S>& c, const std::string& field) {
     // Documented: zero rotor speeds (and nothing else computed).
     EXPECT_EQ(o.rotor_speed, Vector4<S>::Zero()) << field;
     EXPECT_EQ(o.requested_input, Vector4<S>::Zero()) << field;
-    EXPECT_EQ(o.input, Vector4<S>::Zero()) << field;
+    EXPECT_EQ(o.achieved_input, Vector4<S>::Zero()) << field;
     EXPECT_EQ(o.omega_r, S(0));
-    EXPECT_TRUE(o.errors.isZero(S(0)));
+    EXPECT_TRUE(o.errors.packed().isZero(S(0)));
     EXPECT_TRUE(std::isfinite(o.collective_accel));
   }
 }
@@ -661,7 +666,7 @@ TYPED_TEST(CascadeConfiguration, DefaultsAreValid) {
   quadctl::StateTransformationController<S> ctl(QuadrotorParameters<S>{}, ControllerConfig<S>{});
   EXPECT_TRUE(ctl.validation().ok);
   ControlOutput<S> o;
-  EXPECT_TRUE(ctl.step(PaperState<S>{}, TrajectorySample<S>{}, o).ok());
+  EXPECT_TRUE(ctl.step(EulerState<S>{}, TrajectorySample<S>{}, o).ok());
 }
 
 TYPED_TEST(CascadeConfiguration, EachBadGainIsNamed) {
@@ -747,7 +752,7 @@ TYPED_TEST(CascadeConfiguration, BadParametersAreNamed) {
   EXPECT_EQ(std::string(ctl.validation().field), "mass");
   ControlOutput<S> o;
   EXPECT_TRUE(
-      ctl.step(PaperState<S>{}, TrajectorySample<S>{}, o).has(StatusFlag::kInvalidConfiguration));
+      ctl.step(EulerState<S>{}, TrajectorySample<S>{}, o).has(StatusFlag::kInvalidConfiguration));
   EXPECT_EQ(o.rotor_speed, Vector4<S>::Zero());
   QuadrotorParameters<S> q;
   q.max_rotor_speed = q.min_rotor_speed;  // bad limits
@@ -756,7 +761,7 @@ TYPED_TEST(CascadeConfiguration, BadParametersAreNamed) {
   quadctl::SmallAnglePdController<S> ctl2(q, bad_config);
   EXPECT_EQ(std::string(ctl2.validation().field), "max_rotor_speed");
   EXPECT_TRUE(
-      ctl2.step(PaperState<S>{}, TrajectorySample<S>{}, o).has(StatusFlag::kInvalidConfiguration));
+      ctl2.step(EulerState<S>{}, TrajectorySample<S>{}, o).has(StatusFlag::kInvalidConfiguration));
 }
 
 }  // namespace

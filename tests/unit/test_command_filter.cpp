@@ -11,7 +11,7 @@
 
 #include <quadctl/control/cascade_controller.hpp>
 #include <quadctl/control/command_filter.hpp>
-#include <quadctl/model/paper_model.hpp>
+#include <quadctl/paper/paper_model.hpp>
 #include <quadctl/simulation/closed_loop.hpp>
 #include <quadctl/trajectory/ascending_circle.hpp>
 
@@ -26,7 +26,7 @@ namespace {
 using quadctl::CommandFilter;
 using quadctl::ControllerConfig;
 using quadctl::ControlOutput;
-using quadctl::PaperState;
+using quadctl::EulerState;
 using quadctl::ReferenceDerivatives;
 using quadctl::TrajectorySample;
 using quadctl::Vector2;
@@ -171,7 +171,7 @@ TYPED_TEST(CommandFilterResponse, StableForLargeOmegaTimesStep) {
 /// and reference the controller saw and its output.
 template <class S>
 struct Recording {
-  std::vector<PaperState<S>> state;
+  std::vector<EulerState<S>> state;
   std::vector<TrajectorySample<S>> reference;
   std::vector<ControlOutput<S>> output;
 };
@@ -187,7 +187,7 @@ Recording<S> circle_run(ReferenceDerivatives option, S dt, S duration) {
   quadctl::StateTransformationController<S> ctl(p, c);
   const quadctl::PaperModel<S> model(p);
   const auto traj = quadctl::AscendingCircle<S>::from_degrees(S(2160), S(20), S(1), S(0.1), S(0.3));
-  PaperState<S> x;
+  EulerState<S> x;
   x.position = Vector3<S>(S(0), S(1), S(0));
   quadctl::SimulationConfig<S> sc;
   sc.duration = duration;

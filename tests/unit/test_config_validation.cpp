@@ -195,7 +195,7 @@ TYPED_TEST(ControllerConfigValidation, MinTiltCosineMustLieBelowOne) {
 
 TYPED_TEST(ControllerConfigValidation, EnumsOutOfRangeAreRejected) {
   using Scalar = TypeParam;
-  for (const int bad : {3, 4, -1, 255, 1 << 20}) {
+  for (const int bad : {4, 5, -1, 255, 1 << 20}) {
     ControllerConfig<Scalar> c;
     c.derivatives = static_cast<ReferenceDerivatives>(bad);
     expect_rejected_as(quadctl::validate(c), "derivatives", "derivatives = " + std::to_string(bad));
@@ -250,7 +250,7 @@ void expect_controller_refuses(const ControllerConfig<Scalar>& c, const char* fi
   EXPECT_FALSE(v.ok);
   EXPECT_STREQ(v.field, field) << Controller::name();
   quadctl::ControlOutput<Scalar> out;
-  quadctl::PaperState<Scalar> x;
+  quadctl::EulerState<Scalar> x;
   x.position.y() = Scalar(1);
   const quadctl::Status s = controller.step(x, quadctl::TrajectorySample<Scalar>{}, out);
   EXPECT_EQ(s, quadctl::Status(quadctl::StatusFlag::kInvalidConfiguration)) << field;

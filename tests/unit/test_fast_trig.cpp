@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <quadctl/core/fast_trig.hpp>
-#include <quadctl/model/rotation.hpp>
+#include <quadctl/geometry/rotation.hpp>
 
 #include <algorithm>
 #include <cmath>

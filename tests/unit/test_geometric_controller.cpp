@@ -11,10 +11,11 @@
 
 #include "unit/test_support.hpp"
 
+#include <quadctl/control/cascade_controller.hpp>
 #include <quadctl/control/flatness.hpp>
 #include <quadctl/control/geometric_controller.hpp>
-#include <quadctl/model/paper_model.hpp>
 #include <quadctl/model/rigid_body_model.hpp>
+#include <quadctl/paper/paper_model.hpp>
 #include <quadctl/simulation/closed_loop.hpp>
 #include <quadctl/simulation/tracking_metrics.hpp>
 #include <quadctl/trajectory/ascending_circle.hpp>
@@ -27,24 +28,16 @@
 #include <random>
 #include <type_traits>
 
-// Every class template of the two headers, for both precisions: every member compiles.
-template class quadctl::GeometricController<float>;
-template class quadctl::GeometricController<double>;
-template struct quadctl::GeometricConfig<float>;
-template struct quadctl::GeometricConfig<double>;
-template struct quadctl::GeometricGains<float>;
-template struct quadctl::GeometricGains<double>;
-template struct quadctl::FlatAttitude<float>;
-template struct quadctl::FlatAttitude<double>;
+// (Every class template is explicitly instantiated in test_explicit_instantiation.cpp.)
 
 namespace {
 
 using quadctl::ControlOutput;
+using quadctl::EulerState;
 using quadctl::FlatAttitude;
 using quadctl::GeometricConfig;
 using quadctl::GeometricController;
 using quadctl::Matrix3;
-using quadctl::PaperState;
 using quadctl::QuadrotorParameters;
 using quadctl::StatusFlag;
 using quadctl::TrajectorySample;
@@ -68,10 +61,10 @@ Vector3<S> skew_vee(const Matrix3<S>& m) {
 /// Every output field finite and rotor speeds within their limits.
 template <class S>
 ::testing::AssertionResult sane(const ControlOutput<S>& o, const QuadrotorParameters<S>& p) {
-  const bool finite = o.input.allFinite() && o.requested_input.allFinite() &&
+  const bool finite = o.achieved_input.allFinite() && o.requested_input.allFinite() &&
                       o.rotor_speed.allFinite() && std::isfinite(o.omega_r) &&
                       o.reference_euler.allFinite() && o.reference_euler_rate.allFinite() &&
-                      o.reference_euler_accel.allFinite() && o.errors.allFinite() &&
+                      o.reference_euler_accel.allFinite() && o.errors.is_finite() &&
                       o.commanded_accel.allFinite() && std::isfinite(o.collective_accel);
   if (!finite) return ::testing::AssertionFailure() << "an output field is not finite";
   for (int i = 0; i < 4; ++i) {
@@ -239,7 +232,7 @@ TYPED_TEST(GeometricStep, HoverIsAFixedPoint) {
   quadctl::Hover<S> hover;
   hover.position = Vector3<S>(S(1), S(-2), S(3));
   hover.yaw = S(0.7);
-  PaperState<S> x;
+  EulerState<S> x;
   x.position = hover.position;
   x.euler = Vector3<S>(S(0), S(0), S(0.7));
   ControlOutput<S> out;
@@ -257,7 +250,7 @@ TYPED_TEST(GeometricStep, HoverIsAFixedPoint) {
     for (int i = 0; i < 4; ++i)
       EXPECT_NEAR(out.rotor_speed(i), hover_speed, S(1e-4) * hover_speed) << i;
     EXPECT_NEAR(out.omega_r, S(0), S(1e-3) * hover_speed);
-    EXPECT_LT(out.errors.norm(), S(10) * quadctl_test::eps<S>());
+    EXPECT_LT(out.errors.packed().norm(), S(10) * quadctl_test::eps<S>());
     EXPECT_NEAR(out.collective_accel, this->p.gravity, S(10) * quadctl_test::eps<S>() * S(10));
     EXPECT_NEAR(out.reference_euler.z(), S(0.7), S(1e-6));
     EXPECT_LT(out.reference_euler.template head<2>().norm(), S(10) * quadctl_test::eps<S>());
@@ -273,7 +266,7 @@ TYPED_TEST(GeometricStep, HoverIsAFixedPoint) {
 TYPED_TEST(GeometricStep, HandDerivedRollStep) {
   using S = TypeParam;
   GeometricController<S> ctl(this->p, this->c);
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler = Vector3<S>(S(0.05), S(0), S(0));
   x.euler_rate = Vector3<S>(S(0.2), S(0), S(0));
   ControlOutput<S> out;
@@ -286,10 +279,10 @@ TYPED_TEST(GeometricStep, HandDerivedRollStep) {
   EXPECT_NEAR(out.requested_input(3), S(0), tol);
   EXPECT_NEAR(out.requested_input(0), S(9.806 * std::cos(0.05)), S(100) * tol);
   // errors: (e_x,z, e_v,z, e_x,x, e_x,y, e_v,x, e_v,y, e_R,x, e_Ω,x, e_R,y, e_Ω,y, e_R,z, e_Ω,z).
-  EXPECT_NEAR(out.errors(6), S(std::sin(0.05)), tol);
-  EXPECT_NEAR(out.errors(7), S(0.2), tol);
+  EXPECT_NEAR(out.errors.attitude.x(), S(std::sin(0.05)), tol);
+  EXPECT_NEAR(out.errors.attitude_rate.x(), S(0.2), tol);
   // Nothing saturates: the rotors give what was asked.
-  EXPECT_LT((out.input - out.requested_input).norm(), S(1e-4));
+  EXPECT_LT((out.achieved_input - out.requested_input).norm(), S(1e-4));
 }
 
 // A position error of 0.1 m along x, level and at rest, yaw 0. By hand:
@@ -300,7 +293,7 @@ TYPED_TEST(GeometricStep, HandDerivedRollStep) {
 TYPED_TEST(GeometricStep, HandDerivedPositionErrorStep) {
   using S = TypeParam;
   GeometricController<S> ctl(this->p, this->c);
-  PaperState<S> x;
+  EulerState<S> x;
   x.position = Vector3<S>(S(0.1), S(0), S(0));
   ControlOutput<S> out;
   EXPECT_TRUE(ctl.step(x, TrajectorySample<S>{}, out).ok());
@@ -315,7 +308,7 @@ TYPED_TEST(GeometricStep, HandDerivedPositionErrorStep) {
   EXPECT_NEAR(out.commanded_accel.x(), S(-0.5), S(100) * tol);
   EXPECT_NEAR(out.commanded_accel.z(), S(0), S(100) * tol);
   EXPECT_NEAR(out.collective_accel, S(std::sqrt(0.25 + 9.806 * 9.806)), S(100) * tol);
-  EXPECT_NEAR(out.errors(2), S(0.1), tol);  // e_x,x
+  EXPECT_NEAR(out.errors.position.x(), S(0.1), tol);  // e_x,x
 }
 
 // The rotor gyroscopic term with the previous step's Ωr. Step 1: a yaw error of 0.1 rad asks
@@ -326,7 +319,7 @@ TYPED_TEST(GeometricStep, HandDerivedPositionErrorStep) {
 TYPED_TEST(GeometricStep, HandDerivedGyroscopicTerm) {
   using S = TypeParam;
   GeometricController<S> ctl(this->p, this->c);
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler = Vector3<S>(S(0), S(0), S(0.1));
   ControlOutput<S> out;
   EXPECT_TRUE(ctl.step(x, TrajectorySample<S>{}, out).ok());
@@ -334,7 +327,7 @@ TYPED_TEST(GeometricStep, HandDerivedGyroscopicTerm) {
   EXPECT_NEAR(out.requested_input(3), S(-145.0 * 5.09e-3 * std::sin(0.1)), tol);
   const S omega_r = out.omega_r;
   EXPECT_GT(std::abs(omega_r), S(100));  // ≈ 174 rad/s
-  PaperState<S> x2;
+  EulerState<S> x2;
   x2.euler_rate = Vector3<S>(S(0.5), S(0), S(0));
   EXPECT_TRUE(ctl.step(x2, TrajectorySample<S>{}, out).ok());
   EXPECT_NEAR(out.requested_input(1), S(-24.0 * 2.3e-3 * 0.5), tol);
@@ -353,7 +346,7 @@ TYPED_TEST(GeometricStep, NonFiniteStateGivesTheCascadeFallback) {
   using S = TypeParam;
   GeometricController<S> ctl(this->p, this->c);
   quadctl::StateTransformationController<S> cascade(this->p, quadctl::ControllerConfig<S>{});
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler.x() = std::numeric_limits<S>::quiet_NaN();
   ControlOutput<S> out;
   ControlOutput<S> cascade_out;
@@ -366,17 +359,17 @@ TYPED_TEST(GeometricStep, NonFiniteStateGivesTheCascadeFallback) {
   // Hover thrust, zero torques, hover rotor speeds: the cascade's fallback, field by field.
   EXPECT_EQ(out.requested_input, Vector4<S>(this->p.mass * this->p.gravity, S(0), S(0), S(0)));
   EXPECT_EQ(out.rotor_speed, cascade_out.rotor_speed);
-  EXPECT_EQ(out.input, cascade_out.input);
+  EXPECT_EQ(out.achieved_input, cascade_out.achieved_input);
   EXPECT_EQ(out.collective_accel, this->p.gravity);
   EXPECT_EQ(out.commanded_accel, Vector3<S>::Zero());
   // Infinite velocity, and a NaN reference.
-  x = PaperState<S>{};
+  x = EulerState<S>{};
   x.velocity.y() = std::numeric_limits<S>::infinity();
   EXPECT_TRUE(ctl.step(x, TrajectorySample<S>{}, out).has(StatusFlag::kNonFiniteState));
   EXPECT_TRUE(sane(out, this->p));
   TrajectorySample<S> bad;
   bad.snap.z() = std::numeric_limits<S>::quiet_NaN();
-  const quadctl::Status st2 = ctl.step(PaperState<S>{}, bad, out);
+  const quadctl::Status st2 = ctl.step(EulerState<S>{}, bad, out);
   EXPECT_TRUE(st2.has(StatusFlag::kNonFiniteReference));
   EXPECT_FALSE(st2.has(StatusFlag::kNonFiniteState));
   EXPECT_TRUE(sane(out, this->p));
@@ -391,13 +384,13 @@ TYPED_TEST(GeometricStep, InvalidConfigurationGivesZeroOutput) {
     ControlOutput<S> out;
     out.rotor_speed.setConstant(S(123));
     out.reference_euler.setConstant(S(1));
-    const quadctl::Status st = ctl.step(PaperState<S>{}, TrajectorySample<S>{}, out);
+    const quadctl::Status st = ctl.step(EulerState<S>{}, TrajectorySample<S>{}, out);
     EXPECT_TRUE(st.has(StatusFlag::kInvalidConfiguration));
     EXPECT_EQ(out.rotor_speed, Vector4<S>::Zero());
-    EXPECT_EQ(out.input, Vector4<S>::Zero());
+    EXPECT_EQ(out.achieved_input, Vector4<S>::Zero());
     EXPECT_EQ(out.requested_input, Vector4<S>::Zero());
     EXPECT_EQ(out.reference_euler, Vector3<S>::Zero());
-    EXPECT_EQ(out.errors.norm(), S(0));
+    EXPECT_EQ(out.errors.packed().norm(), S(0));
     EXPECT_EQ(out.omega_r, S(0));
     EXPECT_EQ(out.collective_accel, S(0));
   };
@@ -466,7 +459,7 @@ TYPED_TEST(GeometricStep, RandomInputsGiveFiniteOutputs) {
   int errors = 0;
   for (int n = 0; n < 20000; ++n) {
     const bool special = n % 5 == 0;
-    PaperState<S> x;
+    EulerState<S> x;
     TrajectorySample<S> ref;
     for (int i = 0; i < 3; ++i) {
       x.position(i) = value(10.0, special);
@@ -504,7 +497,7 @@ TYPED_TEST(GeometricStep, HugeReferenceAccelerationIsTiltLimited) {
   ref.jerk = Vector3<S>(S(1e5), S(-1e5), S(0));
   ref.snap = Vector3<S>(S(1e6), S(0), S(1e6));
   ControlOutput<S> out;
-  const quadctl::Status st = ctl.step(PaperState<S>{}, ref, out);
+  const quadctl::Status st = ctl.step(EulerState<S>{}, ref, out);
   EXPECT_TRUE(st.has(StatusFlag::kReferenceTiltLimited));
   EXPECT_FALSE(st.is_error());
   ASSERT_TRUE(sane(out, this->p));
@@ -528,7 +521,7 @@ TYPED_TEST(GeometricStep, HugeReferenceAccelerationIsTiltLimited) {
   // A huge downward acceleration hits the floor of the vertical part instead.
   ref = TrajectorySample<S>{};
   ref.acceleration.z() = S(-1e6);
-  const quadctl::Status st2 = ctl.step(PaperState<S>{}, ref, out);
+  const quadctl::Status st2 = ctl.step(EulerState<S>{}, ref, out);
   EXPECT_TRUE(st2.has(StatusFlag::kCollectiveAccelerationFloor));
   EXPECT_FALSE(st2.is_error());
   ASSERT_TRUE(sane(out, this->p));
@@ -537,7 +530,7 @@ TYPED_TEST(GeometricStep, HugeReferenceAccelerationIsTiltLimited) {
   const S big = std::numeric_limits<S>::max();
   ref.acceleration = Vector3<S>(big, -big, big);
   ref.jerk = Vector3<S>(big, big, -big);
-  PaperState<S> x;
+  EulerState<S> x;
   x.velocity = Vector3<S>(-big, big, big);
   x.euler_rate = Vector3<S>(big, S(0), -big);
   ctl.step(x, ref, out);
@@ -559,9 +552,9 @@ quadctl::TrackingSummary<S> fly_circle2160(bool& outputs_sane) {
   GeometricController<S> controller(params, GeometricConfig<S>{});
   const Plant plant(params);
   const auto circle = quadctl::AscendingCircle<S>::from_degrees(S(2160), S(20), S(1), S(0.1), S(0));
-  PaperState<S> start;
+  EulerState<S> start;
   start.position = Vector3<S>(S(0), S(1), S(0));
-  typename Plant::State state = Plant::from_paper_state(start);
+  typename Plant::State state = Plant::from_euler_state(start);
   const quadctl::SimulationConfig<S> timing;  // 20 s, dt = 0.01 s
   quadctl::TrackingMetrics<S> metrics(timing.duration);
   outputs_sane = true;
@@ -584,7 +577,7 @@ void print_summary(const char* what, const quadctl::TrackingSummary<S>& s) {
       what, is_float<S>() ? "float" : "double", static_cast<double>(s.steady_rms_error_m) * 1e3,
       static_cast<double>(s.rms_error_m) * 1e3, static_cast<double>(s.max_error_m) * 1e3,
       static_cast<double>(s.max_ref_tilt_deg), static_cast<double>(s.min_thrust_N),
-      static_cast<double>(s.max_thrust_N), static_cast<long long>(s.saturated_steps));
+      static_cast<double>(s.max_thrust_N), static_cast<long long>(s.guarded_steps));
 }
 
 TYPED_TEST(GeometricClosedLoop, Circle2160OnTheRigidBody) {
@@ -600,7 +593,8 @@ TYPED_TEST(GeometricClosedLoop, Circle2160OnTheRigidBody) {
   // feed-forward (measured without it: 170 mm with Ω_d = Ω̇_d = 0, 13 mm with Ω̇_d = 0 alone).
   EXPECT_LE(s.steady_rms_error_m, S(1e-3));
   EXPECT_LE(s.steady_rms_error_m, S(2e-4));
-  EXPECT_EQ(s.saturated_steps, 0);
+  EXPECT_EQ(s.guarded_steps, 0);
+  EXPECT_EQ(s.error_steps, 0);
 }
 
 TYPED_TEST(GeometricClosedLoop, Circle2160OnThePaperModel) {
@@ -615,7 +609,8 @@ TYPED_TEST(GeometricClosedLoop, Circle2160OnThePaperModel) {
   // 1.04 mm in float and double, and 1.03 mm at dt = 0.0025 s (so not a sampling effect);
   // bar 2 mm.
   EXPECT_LE(s.steady_rms_error_m, S(2e-3));
-  EXPECT_EQ(s.saturated_steps, 0);
+  EXPECT_EQ(s.guarded_steps, 0);
+  EXPECT_EQ(s.error_steps, 0);
 }
 
 // The Euler-angle diagnostics along the flown circle (rigid body, yaw rate 0.4 rad/s, t > 10 s,
@@ -633,9 +628,9 @@ TYPED_TEST(GeometricClosedLoop, EulerDiagnosticsAreDerivativesOfEachOther) {
   const quadctl::RigidBodyModel<S> plant(params);
   const auto circle =
       quadctl::AscendingCircle<S>::from_degrees(S(2160), S(20), S(1), S(0.1), S(0.4));
-  PaperState<S> start;
+  EulerState<S> start;
   start.position = Vector3<S>(S(0), S(1), S(0));
-  auto state = quadctl::RigidBodyModel<S>::from_paper_state(start);
+  auto state = quadctl::RigidBodyModel<S>::from_euler_state(start);
   const quadctl::SimulationConfig<S> timing;
   const S h = timing.control_period;
   ControlOutput<S> prev2;
@@ -675,9 +670,9 @@ TYPED_TEST(GeometricClosedLoop, RecoversFrom80DegreesOfRoll) {
   GeometricController<S> controller(params, GeometricConfig<S>{});
   const quadctl::RigidBodyModel<S> plant(params);
   const quadctl::Hover<S> hover;
-  PaperState<S> start;
+  EulerState<S> start;
   start.euler = Vector3<S>(quadctl::deg_to_rad(S(80)), S(0), S(0));
-  auto state = quadctl::RigidBodyModel<S>::from_paper_state(start);
+  auto state = quadctl::RigidBodyModel<S>::from_euler_state(start);
   quadctl::SimulationConfig<S> timing;
   timing.duration = S(10);
   quadctl::TrackingMetrics<S> metrics(timing.duration);
@@ -695,7 +690,7 @@ TYPED_TEST(GeometricClosedLoop, RecoversFrom80DegreesOfRoll) {
               is_float<S>() ? "float" : "double", static_cast<double>(s.final_error_m) * 1e3,
               static_cast<double>(s.max_error_m) * 1e3);
   EXPECT_LT(s.final_error_m, S(0.01));
-  const PaperState<S> end = quadctl::RigidBodyModel<S>::to_paper_state(state);
+  const EulerState<S> end = quadctl::RigidBodyModel<S>::to_euler_state(state);
   EXPECT_LT(end.euler.norm(), S(1e-3));
 }
 

@@ -37,14 +37,14 @@ Scalar direction_cosine(const Vector2<Scalar>& a, const Vector2<Scalar>& b) {
 /// Hovers at the origin on the rigid-body plant, started at rest from `start`; returns the
 /// position error after 10 s (and the largest error on the way).
 template <class Controller>
-double recover_at_hover(const quadctl::PaperStated& start, double* max_error = nullptr) {
+double recover_at_hover(const quadctl::EulerStated& start, double* max_error = nullptr) {
   const quadctl::QuadrotorParametersd params;
   quadctl::ControllerConfigd config;
   config.torque_mapping = quadctl::TorqueMapping::kRigidBody;
   Controller controller(params, config);
   const quadctl::RigidBodyModeld plant(params);
   const quadctl::Hoverd hover;  // origin, yaw 0
-  quadctl::RigidBodyStated state = quadctl::RigidBodyModeld::from_paper_state(start);
+  quadctl::RigidBodyStated state = quadctl::RigidBodyModeld::from_euler_state(start);
   quadctl::SimulationConfig<double> timing;
   timing.duration = 10.0;
   double largest = 0.0;
@@ -59,8 +59,8 @@ double recover_at_hover(const quadctl::PaperStated& start, double* max_error = n
   return state.position.norm();
 }
 
-quadctl::PaperStated tilted(double roll_deg, double pitch_deg, double roll_rate) {
-  quadctl::PaperStated x;
+quadctl::EulerStated tilted(double roll_deg, double pitch_deg, double roll_rate) {
+  quadctl::EulerStated x;
   x.euler = Vector3<double>(quadctl::deg_to_rad(roll_deg), quadctl::deg_to_rad(pitch_deg), 0.0);
   x.euler_rate = Vector3<double>(roll_rate, 0.0, 0.0);
   return x;
@@ -105,15 +105,15 @@ TYPED_TEST(GuardRegression, TiltedHoverStepKeepsTheLevellingTorque) {
   using Scalar = TypeParam;
   const quadctl::QuadrotorParameters<Scalar> params;
   quadctl::StateTransformationController<Scalar> controller(params, {});
-  quadctl::PaperState<Scalar> x;
+  quadctl::EulerState<Scalar> x;
   x.euler.x() = quadctl::deg_to_rad(Scalar(75));
   quadctl::ControlOutput<Scalar> out;
   controller.step(x, quadctl::Hover<Scalar>{}.sample(Scalar(0)), out);
   EXPECT_FALSE(out.status.is_error());
   EXPECT_TRUE(out.status.has(StatusFlag::kTiltCompensationLimited));
   EXPECT_LE(out.requested_input(0), params.max_thrust());
-  EXPECT_LT(out.input(1), Scalar(-0.1));  // negative roll torque [N m]
-  EXPECT_NEAR(out.input(1), out.requested_input(1), Scalar(1e-4));
+  EXPECT_LT(out.achieved_input(1), Scalar(-0.1));  // negative roll torque [N m]
+  EXPECT_NEAR(out.achieved_input(1), out.requested_input(1), Scalar(1e-4));
   EXPECT_FALSE(out.status.has(StatusFlag::kRollPitchTorqueSaturated));
 }
 
@@ -148,9 +148,9 @@ TYPED_TEST(GuardRegression, HugeSnapAtRestStillTorques) {
     ref.snap = Vector3<Scalar>(snap * scale, snap * scale, Scalar(0));
     quadctl::ControlOutput<Scalar> out;
     controller.reset();
-    controller.step(quadctl::PaperState<Scalar>{}, ref, out);
+    controller.step(quadctl::EulerState<Scalar>{}, ref, out);
     ASSERT_FALSE(out.status.is_error()) << out.status.bits();
-    const Vector2<Scalar> achieved = out.input.template segment<2>(1);
+    const Vector2<Scalar> achieved = out.achieved_input.template segment<2>(1);
     const Vector2<Scalar> requested = out.requested_input.template segment<2>(1);
     EXPECT_GT(achieved.norm(), Scalar(0.5)) << "scale " << scale;
     EXPECT_GT(direction_cosine(achieved, requested), Scalar(1) - Scalar(1e-5));
@@ -174,9 +174,9 @@ TYPED_TEST(GuardRegression, HugeHorizontalCommandIsLimitedNotZeroed) {
     quadctl::ControlOutput<Scalar> out;
     for (int law = 0; law < 2; ++law) {
       if (law == 0)
-        st.step(quadctl::PaperState<Scalar>{}, ref, out);
+        st.step(quadctl::EulerState<Scalar>{}, ref, out);
       else
-        saa.step(quadctl::PaperState<Scalar>{}, ref, out);
+        saa.step(quadctl::EulerState<Scalar>{}, ref, out);
       ASSERT_FALSE(out.status.is_error()) << "law " << law;
       EXPECT_TRUE(out.status.has(StatusFlag::kReferenceTiltLimited));
       const Scalar tilt = config.limits.max_reference_tilt;
@@ -205,7 +205,7 @@ TYPED_TEST(GuardRegression, TiltLimitHoldsWhenTheCollectiveIsHuge) {
     quadctl::ControllerConfig<Scalar> config;
     config.derivatives = mode;
     quadctl::StateTransformationController<Scalar> controller(params, config);
-    quadctl::PaperState<Scalar> x;
+    quadctl::EulerState<Scalar> x;
     x.euler.z() = Scalar(1.158);
     quadctl::TrajectorySample<Scalar> ref;
     ref.acceleration = acc;
@@ -317,7 +317,7 @@ TYPED_TEST(GuardRegression, StepAtATinyCollectiveFloorIsNoError) {
   ref.acceleration = Vector3<Scalar>(Scalar(1), Scalar(-2), -params.gravity - Scalar(3));
   ref.jerk = Vector3<Scalar>(Scalar(5), Scalar(5), Scalar(0));
   ref.snap = Vector3<Scalar>(Scalar(-7), Scalar(2), Scalar(1));
-  quadctl::PaperState<Scalar> x;
+  quadctl::EulerState<Scalar> x;
   x.velocity = Vector3<Scalar>(Scalar(0.5), Scalar(0), Scalar(0));
   quadctl::ControlOutput<Scalar> out;
   controller.step(x, ref, out);
@@ -343,8 +343,8 @@ TYPED_TEST(GuardRegression, DerivativesAfterTheTiltLimitFollowTheMode) {
     quadctl::StateTransformationController<Scalar> controller(params, config);
     quadctl::ControlOutput<Scalar> out;
     // A first level step sets the filter at rest at zero; the second one is limited.
-    controller.step(quadctl::PaperState<Scalar>{}, quadctl::TrajectorySample<Scalar>{}, out);
-    controller.step(quadctl::PaperState<Scalar>{}, ref, out);
+    controller.step(quadctl::EulerState<Scalar>{}, quadctl::TrajectorySample<Scalar>{}, out);
+    controller.step(quadctl::EulerState<Scalar>{}, ref, out);
     ASSERT_TRUE(out.status.has(StatusFlag::kReferenceTiltLimited));
     const Scalar rate = out.reference_euler_rate.y();
     if (mode == ReferenceDerivatives::kAnalytic) {
@@ -372,7 +372,7 @@ TEST(TiltLimitOnTheRatio, HoldsWhenTheBoundInAccelerationUnitsOverflows) {
       quadctl::ControllerConfigf config;
       config.derivatives = mode;
       quadctl::StateTransformationControllerf controller(quadctl::QuadrotorParametersf{}, config);
-      quadctl::PaperStatef x;
+      quadctl::EulerStatef x;
       x.euler.z() = quadctl::pi<float>() / 4.0f;
       quadctl::TrajectorySamplef ref;
       ref.acceleration = Vector3<float>(maxf, maxf, 0x1.2ced32p+127f);
@@ -391,7 +391,7 @@ TEST(TiltLimitOnTheRatio, HoldsWhenTheBoundInAccelerationUnitsOverflows) {
       quadctl::TrajectorySampled ref;
       ref.acceleration = Vector3<double>(maxd, maxd, 0x1.394a579b68fe3p+1023);
       quadctl::ControlOutputd out;
-      controller.step(quadctl::PaperStated{}, ref, out);
+      controller.step(quadctl::EulerStated{}, ref, out);
       ASSERT_FALSE(out.status.is_error());
       EXPECT_TRUE(out.status.has(StatusFlag::kReferenceTiltLimited));
       EXPECT_LE(std::abs(out.reference_euler.y()), config.limits.max_reference_tilt * (1 + 1e-12));
@@ -461,7 +461,7 @@ TEST(NanIsNotAGuardedValue, OverflowingAltitudeCommandIsAnError) {
   config.gains.k1 = 2.04978275f;
   config.gains.k2 = 4.41542721f;
   quadctl::StateTransformationControllerf controller(quadctl::QuadrotorParametersf{}, config);
-  quadctl::PaperStatef x;
+  quadctl::EulerStatef x;
   x.position.z() = -1.61360218e+38f;
   x.velocity.z() = -54224.25f;
   quadctl::TrajectorySamplef ref;
@@ -489,7 +489,7 @@ TEST(NanIsNotAGuardedValue, OverflowedIntermediateIsAnErrorNotAFloor) {
   config.limits.min_collective_acceleration = 1e-300;
   quadctl::StateTransformationControllerd controller(p, config);
   ASSERT_TRUE(controller.validation().ok) << controller.validation().field;
-  quadctl::PaperStated x;
+  quadctl::EulerStated x;
   x.position.z() = -0.00047933165484092464;
   x.velocity.z() = 0.00013975738155184249;
   quadctl::TrajectorySampled ref;
@@ -511,7 +511,7 @@ TEST(GeometricGuards, TinyMassKeepsTheTiltLimit) {
   quadctl::GeometricConfigf config;
   quadctl::GeometricControllerf controller(p, config);
   ASSERT_TRUE(controller.validation().ok) << controller.validation().field;
-  quadctl::PaperStatef x;
+  quadctl::EulerStatef x;
   x.position = Vector3<float>(-30.0f, 20.0f, 0.0f);  // far from the hover point: tilt-limited
   quadctl::ControlOutputf out;
   controller.step(x, quadctl::Hoverf{}.sample(0.0f), out);

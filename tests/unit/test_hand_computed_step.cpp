@@ -14,6 +14,7 @@
 #include "unit/test_support.hpp"
 
 #include <quadctl/control/cascade_controller.hpp>
+#include <quadctl/paper/small_angle_law.hpp>
 
 #include <cmath>
 #include <limits>
@@ -22,7 +23,7 @@
 namespace {
 
 using quadctl::ControlOutput;
-using quadctl::PaperState;
+using quadctl::EulerState;
 using quadctl::StatusFlag;
 using quadctl::TrajectorySample;
 using quadctl::Vector3;
@@ -116,10 +117,10 @@ void expect_step(const ControlOutput<S>& out, const Expected& e) {
   // Rotor saturation does not act in these cases, so requested = achieved input.
   EXPECT_TRUE(out.status.ok()) << "status bits " << out.status.bits();
   expect_vector<S, 4>(out.requested_input, e.input, "requested_input");
-  expect_vector<S, 4>(out.input, e.input, "input");
+  expect_vector<S, 4>(out.achieved_input, e.input, "input");
   expect_vector<S, 3>(out.reference_euler, e.reference_euler, "reference_euler");
   expect_vector<S, 3>(out.reference_euler_rate, e.reference_euler_rate, "reference_euler_rate");
-  expect_vector<S, 12>(out.errors, e.errors, "errors");
+  expect_vector<S, 12>(out.errors.packed(), e.errors, "errors");
   expect_vector<S, 3>(out.commanded_accel, e.commanded_accel, "commanded_accel");
   EXPECT_NEAR(static_cast<double>(out.collective_accel), e.collective, tol<S>(e.collective));
   // Rotor speeds: relative tolerance 64 eps (they are ~300 rad/s, from a square root).
@@ -159,7 +160,7 @@ TYPED_TEST(HandComputedStep, StateTransformationHorizontalOffset) {
   quadctl::StateTransformationController<S> ctl(params<S>(), config<S>());
   ASSERT_TRUE(ctl.validation().ok);
   ControlOutput<S> out;
-  ctl.step(PaperState<S>{}, hover_at<S>(S(1), S(0), S(0), S(0)), out);
+  ctl.step(EulerState<S>{}, hover_at<S>(S(1), S(0), S(0), S(0)), out);
   const double th = 0.4715297795815411;
   Expected e;
   e.input << 9.806, 0.0, 0.15725518149044396, 0.0;
@@ -181,7 +182,7 @@ TYPED_TEST(HandComputedStep, SmallAngleHorizontalOffset) {
   using S = TypeParam;
   quadctl::SmallAnglePdController<S> ctl(params<S>(), config<S>());
   ControlOutput<S> out;
-  ctl.step(PaperState<S>{}, hover_at<S>(S(1), S(0), S(0), S(0)), out);
+  ctl.step(EulerState<S>{}, hover_at<S>(S(1), S(0), S(0), S(0)), out);
   const double th = 0.5098919029165817;
   Expected e;
   e.input << 9.806, 0.0, 0.17004894962268, 0.0;
@@ -211,14 +212,14 @@ TYPED_TEST(HandComputedStep, BothMethodsAltitudeOnly) {
   {
     quadctl::StateTransformationController<S> ctl(params<S>(), config<S>());
     ControlOutput<S> out;
-    ctl.step(PaperState<S>{}, hover_at<S>(S(0), S(0), S(1), S(0)), out);
+    ctl.step(EulerState<S>{}, hover_at<S>(S(0), S(0), S(1), S(0)), out);
     SCOPED_TRACE("state transformation");
     expect_step(out, e);
   }
   {
     quadctl::SmallAnglePdController<S> ctl(params<S>(), config<S>());
     ControlOutput<S> out;
-    ctl.step(PaperState<S>{}, hover_at<S>(S(0), S(0), S(1), S(0)), out);
+    ctl.step(EulerState<S>{}, hover_at<S>(S(0), S(0), S(1), S(0)), out);
     SCOPED_TRACE("small angle");
     expect_step(out, e);
   }
@@ -237,7 +238,7 @@ TYPED_TEST(HandComputedStep, BothMethodsAltitudeOnly) {
 TYPED_TEST(HandComputedStep, BothMethodsYawNinetyDegrees) {
   using S = TypeParam;
   const S half_pi = quadctl::pi<S>() / S(2);
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler.z() = half_pi;
   const double psi = static_cast<double>(half_pi);
   {
@@ -293,7 +294,7 @@ TYPED_TEST(HandComputedStep, BothMethodsYawNinetyDegrees) {
 //   f2' = f2 + J Ωr φ̇/Iyy = 0.1213043 + 0.4031574 = 0.5244617 → u3 = 0.0153537379742.
 TYPED_TEST(HandComputedStep, BothMethodsAttitudeRatesAndGyroscopicTerm) {
   using S = TypeParam;
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler_rate = Vector3<S>(S(0.5), S(-0.3), S(0.2));
   Expected e;
   e.input << 9.806, -0.0277674, 0.016281, -0.012216;
@@ -361,7 +362,7 @@ TYPED_TEST(HandComputedStep, BothMethodsAttitudeRatesAndGyroscopicTerm) {
 //   0.0524783837239185); u4 = 0. Rotors: |r|, |q| ≤ 7720 ≪ room ≥ 79216: no saturation.
 TYPED_TEST(HandComputedStep, BothMethodsTiltedStateAnalyticDerivatives) {
   using S = TypeParam;
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler = Vector3<S>(S(0.2), S(-0.1), S(0));
   struct Case {
     const char* name;
@@ -405,7 +406,7 @@ TYPED_TEST(HandComputedStep, BothMethodsTiltedStateAnalyticDerivatives) {
 // τ = I ω̇_des + ω × (Iω + J Ωr e_z) = (−0.0276294, 0.016511, −0.0114525).
 TYPED_TEST(HandComputedStep, RigidBodyTorqueMapping) {
   using S = TypeParam;
-  PaperState<S> x;
+  EulerState<S> x;
   x.euler_rate = Vector3<S>(S(0.5), S(-0.3), S(0.2));
   quadctl::StateTransformationController<S> ctl(params<S>(),
                                                 config<S>(quadctl::TorqueMapping::kRigidBody));

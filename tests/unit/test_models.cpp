@@ -18,8 +18,8 @@
 
 namespace {
 
+using quadctl::EulerState;
 using quadctl::Matrix3;
-using quadctl::PaperState;
 using quadctl::PlantInput;
 using quadctl::RigidBodyState;
 using quadctl::Vector3;
@@ -47,8 +47,8 @@ Matrix3<Scalar> euler_rate_matrix_dot(const Vector3<Scalar>& e, const Vector3<Sc
 // The rigid body's motion expressed as the time derivative of the paper state:
 // Ṗ = R V, d(RV)/dt = R (V̇ + ω × V), Θ̇ = T ω, Θ̈ = Ṫ ω + T ω̇. R from AngleAxis, T by hand.
 template <class Scalar>
-PaperState<Scalar> rigid_body_in_paper_form(const quadctl::RigidBodyModel<Scalar>& model,
-                                            const PaperState<Scalar>& xp,
+EulerState<Scalar> rigid_body_in_paper_form(const quadctl::RigidBodyModel<Scalar>& model,
+                                            const EulerState<Scalar>& xp,
                                             const PlantInput<Scalar>& in) {
   const RigidBodyState<Scalar> xr = quadctl::to_rigid_body_state(xp);
   const RigidBodyState<Scalar> dxr = model.derivative(xr, in);
@@ -58,7 +58,7 @@ PaperState<Scalar> rigid_body_in_paper_form(const quadctl::RigidBodyModel<Scalar
   Matrix3<Scalar> t;
   t << Scalar(1), sr * sp / cp, cr * sp / cp, Scalar(0), cr, -sr, Scalar(0), sr / cp, cr / cp;
   const Matrix3<Scalar> r = zyx_angle_axis(e);
-  PaperState<Scalar> out;
+  EulerState<Scalar> out;
   out.position = r * xr.body_velocity;
   out.velocity = r * (dxr.body_velocity + xr.body_rate.cross(xr.body_velocity));
   out.euler = t * xr.body_rate;
@@ -67,8 +67,8 @@ PaperState<Scalar> rigid_body_in_paper_form(const quadctl::RigidBodyModel<Scalar
 }
 
 template <class Scalar>
-Scalar max_abs_difference(const PaperState<Scalar>& a, const PaperState<Scalar>& b) {
-  const PaperState<Scalar> d = a - b;
+Scalar max_abs_difference(const EulerState<Scalar>& a, const EulerState<Scalar>& b) {
+  const EulerState<Scalar> d = a - b;
   return std::max(std::max(d.position.cwiseAbs().maxCoeff(), d.velocity.cwiseAbs().maxCoeff()),
                   std::max(d.euler.cwiseAbs().maxCoeff(), d.euler_rate.cwiseAbs().maxCoeff()));
 }
@@ -94,10 +94,10 @@ TYPED_TEST(ModelConsistency, HoverIsAnEquilibriumOfBothModels) {
   EXPECT_EQ(in.u(3), S(0));
   EXPECT_EQ(in.omega_r, S(0));
 
-  PaperState<S> xp;
+  EulerState<S> xp;
   xp.position = Vector3<S>(S(0), S(1), S(0));
   xp.euler.z() = S(0.9);  // hover holds at any yaw
-  const PaperState<S> dp = quadctl::PaperModel<S>(p).derivative(xp, in);
+  const EulerState<S> dp = quadctl::PaperModel<S>(p).derivative(xp, in);
   const RigidBodyState<S> xr = quadctl::to_rigid_body_state(xp);
   const RigidBodyState<S> dr = quadctl::RigidBodyModel<S>(p).derivative(xr, in);
   // u1/m − g: a few roundings of numbers of size g.
@@ -131,8 +131,8 @@ TYPED_TEST(ModelConsistency, ModelsAgreeToFirstOrderNearHover) {
   const quadctl::PaperModel<S> paper(p);
   const quadctl::RigidBodyModel<S> rigid(p);
   for (S omega_r : {S(0), S(40)}) {
-    const auto perturbed = [&](S e, PaperState<S>& x, PlantInput<S>& in) {
-      x = PaperState<S>{};
+    const auto perturbed = [&](S e, EulerState<S>& x, PlantInput<S>& in) {
+      x = EulerState<S>{};
       x.position = Vector3<S>(S(0.3), S(1), S(-0.2));
       x.velocity = e * Vector3<S>(S(1.0), S(-2.0), S(0.5));
       x.euler = Vector3<S>(S(0.7) * e, S(-0.5) * e, S(0.8));  // yaw need not be small
@@ -144,11 +144,11 @@ TYPED_TEST(ModelConsistency, ModelsAgreeToFirstOrderNearHover) {
     S previous = S(0);
     for (int level = 0; level < 4; ++level) {
       const S e = S(0.08) / static_cast<S>(1 << level);
-      PaperState<S> x;
+      EulerState<S> x;
       PlantInput<S> in;
       perturbed(e, x, in);
-      const PaperState<S> dp = paper.derivative(x, in);
-      const PaperState<S> dr = rigid_body_in_paper_form(rigid, x, in);
+      const EulerState<S> dp = paper.derivative(x, in);
+      const EulerState<S> dr = rigid_body_in_paper_form(rigid, x, in);
       // Exact agreement of the translational part and of Θ̇ (rounding of g-sized terms).
       const S tol = S(64) * eps<S>() * p.gravity;
       for (int i = 0; i < 3; ++i) {
@@ -182,13 +182,13 @@ TYPED_TEST(ModelConsistency, HoverHeldOverALongRk4Run) {
   const S h = S(0.01);
   const int steps = 10000;  // 100 s
   const S duration = h * S(steps);
-  PaperState<S> xp;
+  EulerState<S> xp;
   xp.position = Vector3<S>(S(0), S(1), S(0));
   xp.euler.z() = S(0.9);
   RigidBodyState<S> xr = quadctl::to_rigid_body_state(xp);
   const quadctl::PaperModel<S> paper(p);
   const quadctl::RigidBodyModel<S> rigid(p);
-  const auto fp = [&](S, const PaperState<S>& s) { return paper.derivative(s, in); };
+  const auto fp = [&](S, const EulerState<S>& s) { return paper.derivative(s, in); };
   const auto fr = [&](S, const RigidBodyState<S>& s) { return rigid.derivative(s, in); };
   for (int k = 0; k < steps; ++k) {
     xp = quadctl::rk4_step(fp, S(k) * h, xp, h);
@@ -219,14 +219,14 @@ TYPED_TEST(ModelConsistency, FreeFallIsExactlyBallistic) {
   using S = TypeParam;
   const quadctl::QuadrotorParameters<S> p;
   PlantInput<S> in;  // all zero: motors off
-  PaperState<S> xp;
+  EulerState<S> xp;
   xp.position = Vector3<S>(S(0.5), S(1), S(20));
   xp.velocity = Vector3<S>(S(1.5), S(-0.5), S(3));
   xp.euler.z() = S(0.6);
   RigidBodyState<S> xr = quadctl::to_rigid_body_state(xp);
   const quadctl::PaperModel<S> paper(p);
   const quadctl::RigidBodyModel<S> rigid(p);
-  const auto fp = [&](S, const PaperState<S>& s) { return paper.derivative(s, in); };
+  const auto fp = [&](S, const EulerState<S>& s) { return paper.derivative(s, in); };
   const auto fr = [&](S, const RigidBodyState<S>& s) { return rigid.derivative(s, in); };
   const S h = S(0.01);
   const int steps = 300;
@@ -238,7 +238,7 @@ TYPED_TEST(ModelConsistency, FreeFallIsExactlyBallistic) {
   const Vector3<S> v_expected(S(1.5), S(-0.5), S(3) - p.gravity * t);
   const S scale = S(30);  // |state| ≤ 30 along the run
   const S tol = S(4) * S(steps) * eps<S>() * scale;
-  const PaperState<S> xrp = quadctl::to_paper_state(xr);
+  const EulerState<S> xrp = quadctl::to_euler_state(xr);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(xp.position(i), expected(i), tol) << "paper, axis " << i;
     EXPECT_NEAR(xp.velocity(i), v_expected(i), tol) << "paper, axis " << i;
@@ -335,7 +335,7 @@ TYPED_TEST(ModelConsistency, GyroscopicTermsHavePhysicalSigns) {
   // Rigid body at level (ω = Θ̇ exactly there), no torque, r = 0: ω̇ = −ω × (J Ωr e_z) / I.
   const quadctl::RigidBodyModel<S> rigid(p);
   for (S tilt : {S(0), S(1e-3)}) {
-    PaperState<S> xp;
+    EulerState<S> xp;
     xp.euler = Vector3<S>(tilt, -tilt, S(0.4));
     xp.euler_rate = Vector3<S>(roll_rate, pitch_rate, 0);
     PlantInput<S> in;
@@ -360,7 +360,7 @@ TYPED_TEST(ModelConsistency, GyroscopicTermsHavePhysicalSigns) {
   }
 }
 
-// to_paper_state ∘ to_rigid_body_state = id and back, on random states with |θ| ≤ 1.3 rad;
+// to_euler_state ∘ to_rigid_body_state = id and back, on random states with |θ| ≤ 1.3 rad;
 // the velocity mapping is R V with R from AngleAxis.
 TYPED_TEST(ModelConsistency, StateConversionsRoundTrip) {
   using S = TypeParam;
@@ -368,13 +368,13 @@ TYPED_TEST(ModelConsistency, StateConversionsRoundTrip) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const auto rnd = [&](double scale) { return static_cast<S>(scale * u(rng)); };
   for (int k = 0; k < 200; ++k) {
-    PaperState<S> xp;
+    EulerState<S> xp;
     xp.position = Vector3<S>(rnd(5), rnd(5), rnd(5));
     xp.velocity = Vector3<S>(rnd(3), rnd(3), rnd(3));
     xp.euler = Vector3<S>(rnd(3.1), rnd(1.3), rnd(3.1));
     xp.euler_rate = Vector3<S>(rnd(2), rnd(2), rnd(2));
     const RigidBodyState<S> xr = quadctl::to_rigid_body_state(xp);
-    const PaperState<S> back = quadctl::to_paper_state(xr);
+    const EulerState<S> back = quadctl::to_euler_state(xr);
     // T and W have entries up to 1/cos θ ≤ 3.7: W then T amplifies rounding by ≲ 1/cos²θ.
     const S c = std::cos(xp.euler.y());
     const S tol = S(64) * eps<S>() * S(5) / (c * c);
@@ -388,7 +388,7 @@ TYPED_TEST(ModelConsistency, StateConversionsRoundTrip) {
     EXPECT_LT(d.body_rate.cwiseAbs().maxCoeff(), tol) << "sample " << k;
     EXPECT_LT(d.body_velocity.cwiseAbs().maxCoeff(), tol) << "sample " << k;
     // The model wrappers are the same conversions.
-    const PaperState<S> via_model = quadctl::RigidBodyModel<S>::to_paper_state(xr);
+    const EulerState<S> via_model = quadctl::RigidBodyModel<S>::to_euler_state(xr);
     EXPECT_LT(max_abs_difference(via_model, back), tol);
   }
 }

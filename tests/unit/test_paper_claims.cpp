@@ -22,9 +22,9 @@ quadctl::TrackingSummary<Scalar> fly_circle(
   const Plant plant(params);
   const auto circle = quadctl::AscendingCircle<Scalar>::from_degrees(degrees, Scalar(20), Scalar(1),
                                                                      Scalar(0.1), Scalar(0));
-  quadctl::PaperState<Scalar> start;
+  quadctl::EulerState<Scalar> start;
   start.position = quadctl::Vector3<Scalar>(Scalar(0), Scalar(1), Scalar(0));
-  typename Plant::State state = Plant::from_paper_state(start);
+  typename Plant::State state = Plant::from_euler_state(start);
   const quadctl::SimulationConfig<Scalar> timing;  // 20 s, dt = 0.01 s
   quadctl::TrackingMetrics<Scalar> metrics(timing.duration);
   const auto result =
@@ -73,8 +73,10 @@ TEST(PaperClaims, Circle2160StateTransformationBeatsTheSmallAngleAssumption) {
 
 TEST(PaperClaims, DefaultsFlyBothScenariosWithoutAnyGuardActing) {
   for (double deg : {720.0, 2160.0}) {
-    EXPECT_EQ((fly_circle<double, St, Paper>(deg).saturated_steps), 0) << deg;
-    EXPECT_EQ((fly_circle<double, Saa, Paper>(deg).saturated_steps), 0) << deg;
+    EXPECT_EQ((fly_circle<double, St, Paper>(deg).guarded_steps), 0) << deg;
+    EXPECT_EQ((fly_circle<double, St, Paper>(deg).error_steps), 0) << deg;
+    EXPECT_EQ((fly_circle<double, Saa, Paper>(deg).guarded_steps), 0) << deg;
+    EXPECT_EQ((fly_circle<double, Saa, Paper>(deg).error_steps), 0) << deg;
   }
 }
 

@@ -208,7 +208,7 @@ TEST(PropertyLongRun, FromEnvironment) {
 
 template <class S, class Law>
 std::uint32_t failed_properties(const quadctl::CascadeController<S, Law>& ctl,
-                                const quadctl::PaperState<S>& x,
+                                const quadctl::EulerState<S>& x,
                                 const quadctl::TrajectorySample<S>& ref,
                                 const quadctl::ControlOutput<S>& o) {
   quadctl_fuzz::Verdict v;
@@ -224,7 +224,7 @@ TEST(PropertyRandomInputs, CheckerRejectsContradictoryOutputs) {
   using quadctl_fuzz::Property;
   const quadctl::QuadrotorParameters<Scalar> params;
   quadctl::StateTransformationController<Scalar> ctl(params, quadctl::ControllerConfig<Scalar>{});
-  quadctl::PaperState<Scalar> x;
+  quadctl::EulerState<Scalar> x;
   x.position.y() = 1.0;
   quadctl::TrajectorySample<Scalar> ref;
   ref.position.y() = 1.0;
@@ -234,7 +234,7 @@ TEST(PropertyRandomInputs, CheckerRejectsContradictoryOutputs) {
   ASSERT_EQ(quadctl_fuzz::check_step(ctl, x, ref, out, s, true), nullptr);
 
   quadctl::ControlOutput<Scalar> nan_out = out;
-  nan_out.errors(3) = std::numeric_limits<Scalar>::quiet_NaN();
+  nan_out.errors.position.y() = std::numeric_limits<Scalar>::quiet_NaN();
   EXPECT_NE(failed_properties(ctl, x, ref, nan_out) & bit(Property::kOutputFinite), 0u);
 
   quadctl::ControlOutput<Scalar> fast = out;
@@ -440,9 +440,9 @@ void filter_recovers_after_overflow() {
   config.derivatives = quadctl::ReferenceDerivatives::kCommandFilter;
   quadctl::StateTransformationController<Scalar> st(quadctl::QuadrotorParameters<Scalar>{}, config);
   quadctl::SmallAnglePdController<Scalar> saa(quadctl::QuadrotorParameters<Scalar>{}, config);
-  quadctl::PaperState<Scalar> huge;
+  quadctl::EulerState<Scalar> huge;
   huge.position.x() = std::numeric_limits<Scalar>::max() / Scalar(2);
-  quadctl::PaperState<Scalar> fine;
+  quadctl::EulerState<Scalar> fine;
   fine.position.y() = Scalar(1);
   quadctl::TrajectorySample<Scalar> ref;
   ref.position.y() = Scalar(1);

@@ -131,25 +131,25 @@ TYPED_TEST(Rk4Integrator, IntegrateWithSubstepsEqualsRepeatedSteps) {
 }
 
 // The integrator on the library's own state type and on a dynamic Eigen vector.
-TYPED_TEST(Rk4Integrator, WorksOnPaperStateAndDynamicVectors) {
+TYPED_TEST(Rk4Integrator, WorksOnEulerStateAndDynamicVectors) {
   using S = TypeParam;
-  // Decoupled linear system in a PaperState: position/velocity an oscillator (ω = 1.5),
+  // Decoupled linear system in a EulerState: position/velocity an oscillator (ω = 1.5),
   // euler/euler_rate a damped one: θ̈ = −θ − 2ζθ̇ with ζ = 0.2.
   const S w = S(1.5);
   const S zeta = S(0.2);
-  const auto f = [&](S, const quadctl::PaperState<S>& s) {
-    quadctl::PaperState<S> d;
+  const auto f = [&](S, const quadctl::EulerState<S>& s) {
+    quadctl::EulerState<S> d;
     d.position = s.velocity;
     d.velocity = -w * w * s.position;
     d.euler = s.euler_rate;
     d.euler_rate = -s.euler - S(2) * zeta * s.euler_rate;
     return d;
   };
-  quadctl::PaperState<S> x0;
+  quadctl::EulerState<S> x0;
   x0.position = Vector3<S>(S(1), S(-0.5), S(2));
   x0.euler = Vector3<S>(S(0.3), S(0), S(-0.2));
   const S duration = S(2);
-  const quadctl::PaperState<S> x = quadctl::rk4_integrate(f, S(0), x0, duration, 200);
+  const quadctl::EulerState<S> x = quadctl::rk4_integrate(f, S(0), x0, duration, 200);
   // Analytic solutions. Damped: θ = θ0 e^{−ζt}(cos ωd t + ζ/ωd sin ωd t), ωd = √(1 − ζ²).
   const S wd = std::sqrt(S(1) - zeta * zeta);
   const S decay = std::exp(-zeta * duration);

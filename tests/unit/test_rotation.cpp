@@ -1,4 +1,4 @@
-// ZYX Euler kinematics (model/rotation.hpp) checked against independent constructions:
+// ZYX Euler kinematics (geometry/rotation.hpp) checked against independent constructions:
 // Eigen::AngleAxis products, the hand-written third column of eq. (3), exact rotations
 // R0·exp([ω]× t) and central finite differences.
 //

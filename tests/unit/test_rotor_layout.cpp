@@ -4,7 +4,7 @@
 // - the effectiveness matrix against first principles, computed here independently: rotor i at
 //   r_i = (x_i, y_i, 0) with thrust F_i = b_i Ω_i² e_z gives the torque r_i × F_i, and its drag
 //   the reaction −spin_i d_i Ω_i² e_z;
-// - "+" against model/rotor_map.hpp: forward map, Ωr, and the allocation on 10⁴ random
+// - "+" against vehicle/rotor_map.hpp: forward map, Ωr, and the allocation on 10⁴ random
 //   requests (flags and speeds);
 // - round trips of realisable requests (speeds → E Ω² → allocation → same wrench, no flag) for
 //   "+", X, hexarotor, an octorotor and an asymmetric quadrotor;
@@ -20,10 +20,10 @@
 
 #include "unit/test_support.hpp"
 
-#include <quadctl/model/parameters.hpp>
-#include <quadctl/model/rotor_map.hpp>
+#include <quadctl/vehicle/parameters.hpp>
 #include <quadctl/vehicle/rotor_allocation.hpp>
 #include <quadctl/vehicle/rotor_layout.hpp>
+#include <quadctl/vehicle/rotor_map.hpp>
 
 #include <Eigen/LU>
 
@@ -36,34 +36,7 @@
 #include <type_traits>
 #include <vector>
 
-// Every class template of the two headers, for both precisions and the sizes used here: every
-// member compiles.
-template struct quadctl::RotorGeometry<float>;
-template struct quadctl::RotorGeometry<double>;
-template struct quadctl::RotorLayout<float, 4>;
-template struct quadctl::RotorLayout<double, 4>;
-template struct quadctl::RotorLayout<float, 6>;
-template struct quadctl::RotorLayout<double, 6>;
-template struct quadctl::RotorLayout<float, 8>;
-template struct quadctl::RotorLayout<double, 8>;
-template struct quadctl::RotorAllocation<float, 4>;
-template struct quadctl::RotorAllocation<double, 4>;
-template struct quadctl::RotorAllocation<float, 6>;
-template struct quadctl::RotorAllocation<double, 6>;
-template struct quadctl::RotorAllocation<float, 8>;
-template struct quadctl::RotorAllocation<double, 8>;
-template class quadctl::RotorAllocator<float, 4>;
-template class quadctl::RotorAllocator<double, 4>;
-template class quadctl::RotorAllocator<float, 6>;
-template class quadctl::RotorAllocator<double, 6>;
-template class quadctl::RotorAllocator<float, 8>;
-template class quadctl::RotorAllocator<double, 8>;
-template struct quadctl::detail::WrenchFacet<float, 2>;
-template struct quadctl::detail::WrenchFacet<double, 2>;
-template struct quadctl::detail::WrenchFacet<float, 3>;
-template struct quadctl::detail::WrenchFacet<double, 3>;
-template struct quadctl::detail::WrenchFacet<float, 4>;
-template struct quadctl::detail::WrenchFacet<double, 4>;
+// (Every class template is explicitly instantiated in test_explicit_instantiation.cpp.)
 
 namespace {
 
@@ -434,7 +407,7 @@ TYPED_TEST(RotorLayoutTest, EffectivenessMatchesFirstPrinciples) {
   EXPECT_GT(e(3, 2), S(0));  // clockwise: yaws positive
 }
 
-// ----- "+" against model/rotor_map.hpp --------------------------------------------------------
+// ----- "+" against vehicle/rotor_map.hpp --------------------------------------------------------
 
 TYPED_TEST(RotorLayoutTest, PlusLayoutReproducesTheRotorMapForwardMap) {
   using S = TypeParam;

@@ -1,4 +1,4 @@
-// Rotor map (model/rotor_map.hpp) against the "+" layout of docs/conventions.md C5, derived here
+// Rotor map (vehicle/rotor_map.hpp) against the "+" layout of docs/conventions.md C5, derived here
 // from first principles: rotor i at position r_i in the body frame, thrust b Ω_i² along body +z,
 // spin direction s_i about +z and reaction torque −s_i d Ω_i² e_z on the body.
 //   u2 = l b (Ω1² − Ω3²) is the x torque:  r × (0, 0, T) = (y T, −x T, 0) ⇒ rotor 1 at +y,

@@ -12,6 +12,7 @@
 #include "unit/test_support.hpp"
 
 #include <quadctl/control/reference_attitude.hpp>
+#include <quadctl/paper/small_angle_law.hpp>
 
 #include <cmath>
 #include <iostream>

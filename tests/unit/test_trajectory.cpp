@@ -244,4 +244,27 @@ TYPED_TEST(TrajectoryDerivatives, ToleranceIsSmallerThanPlausibleErrors) {
   }
 }
 
+// The paper's scenarios as docs/scenarios-and-metrics.md S1–S3 tabulates them: the reference
+// starts at (0, r, 0) = the start state's position, moves at speed r ω and needs the
+// centripetal acceleration r ω² (ω = degrees · π/180 / 20 s, by hand: 0.628 and 1.885 rad/s).
+TEST(PaperScenarios, MatchTheTabulatedCircles) {
+  const double pi = 3.14159265358979323846;
+  for (const auto& [scenario, degrees] : {std::pair{quadctl::circle720<double>(), 720.0},
+                                          std::pair{quadctl::circle2160<double>(), 2160.0}}) {
+    const double w = degrees * pi / 180.0 / 20.0;
+    EXPECT_EQ(scenario.duration, 20.0);
+    EXPECT_EQ(scenario.control_period, 0.01);
+    EXPECT_EQ(scenario.start.position, quadctl::Vector3<double>(0, 1, 0));
+    EXPECT_TRUE(scenario.start.velocity.isZero(0.0) && scenario.start.euler.isZero(0.0) &&
+                scenario.start.euler_rate.isZero(0.0));
+    const quadctl::TrajectorySampled r0 = scenario.trajectory.sample(0.0);
+    EXPECT_NEAR((r0.position - quadctl::Vector3<double>(0, 1, 0)).norm(), 0.0, 1e-15);
+    const quadctl::TrajectorySampled r = scenario.trajectory.sample(7.3);
+    EXPECT_NEAR(r.velocity.head<2>().norm(), w, 1e-12) << degrees;
+    EXPECT_NEAR(r.velocity.z(), 0.1, 1e-15);
+    EXPECT_NEAR(r.acceleration.head<2>().norm(), w * w, 1e-12) << degrees;
+    EXPECT_EQ(r.yaw, 0.0);
+  }
+}
+
 }  // namespace

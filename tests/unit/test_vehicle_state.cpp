@@ -1,6 +1,6 @@
 // Vehicle state (geometry/vehicle_state.hpp) and NED/FRD ↔ ENU/FLU frames (geometry/frames.hpp),
 // checked against independent constructions: Eigen::AngleAxis products for R = Rz Ry Rx, exact
-// rotations R0·exp([ω]× t) with central differences, the library's to_paper_state of a
+// rotations R0·exp([ω]× t) with central differences, the library's to_euler_state of a
 // RigidBodyState, Eigen quaternion products of the fixed NED/ENU and FRD/FLU rotations, and
 // attitudes derived by hand (the nose-up, east-facing vehicle).
 //
@@ -31,8 +31,8 @@
 namespace {
 
 using quadctl::ConversionStatus;
+using quadctl::EulerState;
 using quadctl::Matrix3;
-using quadctl::PaperState;
 using quadctl::Vector3;
 using quadctl::VehicleState;
 using quadctl_test::eps;
@@ -355,8 +355,8 @@ TYPED_TEST(VehicleStatePaper, EulerRatesMatchFiniteDifferenceOfExactRotation) {
     VehicleState<S> x;
     x.attitude = Quat<S>(r0.cast<S>());
     x.body_rate = w.cast<S>();
-    PaperState<S> out;
-    const ConversionStatus st = quadctl::to_paper_state(x, out);
+    EulerState<S> out;
+    const ConversionStatus st = quadctl::to_euler_state(x, out);
     ASSERT_TRUE(st.ok());
     const Vector3<double> got = out.euler_rate.template cast<double>();
     EXPECT_LE((got - fd).norm(), tol * (1.0 + fd.norm()))
@@ -365,7 +365,7 @@ TYPED_TEST(VehicleStatePaper, EulerRatesMatchFiniteDifferenceOfExactRotation) {
   }
 }
 
-// to_vehicle_state inverts to_paper_state: ω = W Θ̇ gives back the body rate, and the attitude
+// to_vehicle_state inverts to_euler_state: ω = W Θ̇ gives back the body rate, and the attitude
 // comes back as a rotation; the attitude of to_vehicle_state is R(Θ) (independent AngleAxis).
 TYPED_TEST(VehicleStatePaper, PaperAndVehicleStatesRoundTrip) {
   using S = TypeParam;
@@ -377,8 +377,8 @@ TYPED_TEST(VehicleStatePaper, PaperAndVehicleStatesRoundTrip) {
     x.velocity = Vector3<double>(3 * u(rng), 3 * u(rng), 3 * u(rng)).cast<S>();
     x.attitude = random_attitude(rng).cast<S>();
     x.body_rate = Vector3<double>(2 * u(rng), 2 * u(rng), 2 * u(rng)).cast<S>();
-    PaperState<S> paper;
-    ConversionStatus st = quadctl::to_paper_state(x, paper);
+    EulerState<S> paper;
+    ConversionStatus st = quadctl::to_euler_state(x, paper);
     ASSERT_TRUE(st.valid);
     if (st.euler_rate_limited) continue;  // not for random attitudes in practice
     EXPECT_EQ(paper.position, x.position);
@@ -399,9 +399,9 @@ TYPED_TEST(VehicleStatePaper, PaperAndVehicleStatesRoundTrip) {
 
 // The same physical state as a RigidBodyState (Euler angles, body velocity) and as a
 // VehicleState (built independently: q and R by AngleAxis products, v^W = R V^B) gives the
-// same paper state through the library's to_paper_state(RigidBodyState) and through
-// to_paper_state(VehicleState).
-TYPED_TEST(VehicleStatePaper, AgreesWithRigidBodyToPaperState) {
+// same paper state through the library's to_euler_state(RigidBodyState) and through
+// to_euler_state(VehicleState).
+TYPED_TEST(VehicleStatePaper, AgreesWithRigidBodyToEulerState) {
   using S = TypeParam;
   std::mt19937 rng(31u);
   std::uniform_real_distribution<double> roll(-1.4, 1.4);
@@ -413,7 +413,7 @@ TYPED_TEST(VehicleStatePaper, AgreesWithRigidBodyToPaperState) {
     rb.euler = Vector3<double>(roll(rng), roll(rng), yaw(rng)).cast<S>();
     rb.body_velocity = Vector3<double>(u(rng), u(rng), u(rng)).cast<S>();
     rb.body_rate = Vector3<double>(u(rng), u(rng), u(rng)).cast<S>();
-    const PaperState<S> expected = quadctl::to_paper_state(rb);
+    const EulerState<S> expected = quadctl::to_euler_state(rb);
 
     VehicleState<S> vs;
     const Matrix3<S> r = zyx_angle_axis(rb.euler);
@@ -421,8 +421,8 @@ TYPED_TEST(VehicleStatePaper, AgreesWithRigidBodyToPaperState) {
     vs.velocity = r * rb.body_velocity;
     vs.attitude = Quat<S>(r);
     vs.body_rate = rb.body_rate;
-    PaperState<S> got;
-    ASSERT_TRUE(quadctl::to_paper_state(vs, got).ok());
+    EulerState<S> got;
+    ASSERT_TRUE(quadctl::to_euler_state(vs, got).ok());
 
     // Tolerances: about four times the worst case measured over 100,000 such states (in ε,
     // float and double alike): velocities 15 ε (|v| ≤ 3.5 m/s): 64 ε; angles 9 ε / cos²θ:
@@ -464,8 +464,8 @@ TYPED_TEST(VehicleStatePaper, EulerRateSingularityIsGuarded) {
     x.attitude = Quat<S>(AA(S(0.4), Vector3<S>::UnitZ())) *
                  Quat<S>(AA(sign * quadctl::pi<S>() / S(2), Vector3<S>::UnitY()));
     x.body_rate = w;
-    PaperState<S> out;
-    const ConversionStatus st = quadctl::to_paper_state(x, out);
+    EulerState<S> out;
+    const ConversionStatus st = quadctl::to_euler_state(x, out);
     EXPECT_TRUE(st.valid);
     EXPECT_TRUE(st.gimbal_lock);
     EXPECT_TRUE(st.euler_rate_limited);
@@ -484,8 +484,8 @@ TYPED_TEST(VehicleStatePaper, EulerRateSingularityIsGuarded) {
     VehicleState<S> x;
     x.attitude = quat_of_euler(Vector3<S>(S(0.2), deg(S(89.9)), S(-2.0)));
     x.body_rate = w;
-    PaperState<S> out;
-    const ConversionStatus st = quadctl::to_paper_state(x, out);
+    EulerState<S> out;
+    const ConversionStatus st = quadctl::to_euler_state(x, out);
     EXPECT_TRUE(st.ok());
     const Vector3<S> expected = quadctl::euler_rate_matrix(quadctl::EulerTrig<S>(out.euler)) * w;
     EXPECT_EQ(out.euler_rate, expected);
@@ -496,8 +496,8 @@ TYPED_TEST(VehicleStatePaper, EulerRateSingularityIsGuarded) {
     VehicleState<S> x;
     x.attitude = quat_of_euler(Vector3<S>(S(0.2), deg(S(88)), S(1.0)));
     x.body_rate = w;
-    PaperState<S> out;
-    const ConversionStatus st = quadctl::to_paper_state(x, out, guard);
+    EulerState<S> out;
+    const ConversionStatus st = quadctl::to_euler_state(x, out, guard);
     EXPECT_TRUE(st.valid);
     EXPECT_FALSE(st.gimbal_lock);
     EXPECT_TRUE(st.euler_rate_limited);
@@ -506,7 +506,7 @@ TYPED_TEST(VehicleStatePaper, EulerRateSingularityIsGuarded) {
     EXPECT_EQ(out.euler_rate, quadctl::euler_rate_matrix(trig) * w);
     // Guards outside (0, 1] fall back to the default: no flag at 88°.
     for (const S bad : {S(0), S(-1), S(2), std::numeric_limits<S>::quiet_NaN()}) {
-      EXPECT_TRUE(quadctl::to_paper_state(x, out, bad).ok()) << bad;
+      EXPECT_TRUE(quadctl::to_euler_state(x, out, bad).ok()) << bad;
     }
   }
 }
@@ -527,9 +527,9 @@ TYPED_TEST(VehicleStatePaper, InvalidInputsAreReportedNeverNaN) {
   bad[5].attitude = quat_of_euler(Vector3<S>(S(0.3), S(1.2), S(0)));  // T ω overflows
   bad[5].body_rate = Vector3<S>(big, big, big);
   for (const VehicleState<S>& x : bad) {
-    PaperState<S> out;
+    EulerState<S> out;
     out.position.setConstant(S(5));
-    const ConversionStatus st = quadctl::to_paper_state(x, out);
+    const ConversionStatus st = quadctl::to_euler_state(x, out);
     EXPECT_FALSE(st.valid);
     EXPECT_TRUE(st.as_status().has(quadctl::StatusFlag::kNonFiniteState));
     EXPECT_TRUE(st.as_status().is_error());
@@ -545,13 +545,13 @@ TYPED_TEST(VehicleStatePaper, InvalidInputsAreReportedNeverNaN) {
   EXPECT_TRUE(quadctl::to_rigid_body_state(bad[5], rb).valid);
 
   // to_vehicle_state / from_rigid_body_state: NaN in or overflow → valid = false, identity.
-  PaperState<S> p;
+  EulerState<S> p;
   p.euler_rate.x() = nan;
   VehicleState<S> v;
   EXPECT_FALSE(quadctl::to_vehicle_state(p, v).valid);
   EXPECT_TRUE(v.is_finite());
   EXPECT_TRUE(v.attitude.coeffs() == Quat<S>::Identity().coeffs());
-  p = PaperState<S>{};
+  p = EulerState<S>{};
   p.euler = Vector3<S>(S(0.5), S(0.5), S(0));
   p.euler_rate = Vector3<S>(big, big, big);  // W Θ̇ overflows
   EXPECT_FALSE(quadctl::to_vehicle_state(p, v).valid);
@@ -700,13 +700,13 @@ TYPED_TEST(FramesNedEnu, VectorMapsAndRoundTrips) {
 
 // A PX4 hover state all the way to the paper state: level, facing north at 10 m altitude,
 // climbing at 1 m/s, yawing clockwise (seen from above) at 0.2 rad/s.
-TYPED_TEST(FramesNedEnu, Px4HoverToPaperState) {
+TYPED_TEST(FramesNedEnu, Px4HoverToEulerState) {
   using S = TypeParam;
   const VehicleState<S> x =
       quadctl::from_ned_frd(Vector3<S>(S(5), S(-3), S(-10)), Vector3<S>(S(0), S(0), S(-1)),
                             Quat<S>::Identity(), Vector3<S>(S(0), S(0), S(0.2)));
-  PaperState<S> p;
-  ASSERT_TRUE(quadctl::to_paper_state(x, p).ok());
+  EulerState<S> p;
+  ASSERT_TRUE(quadctl::to_euler_state(x, p).ok());
   const S tol = S(8) * eps<S>();
   EXPECT_EQ(p.position, Vector3<S>(S(-3), S(5), S(10)));
   EXPECT_EQ(p.velocity, Vector3<S>(S(0), S(0), S(1)));

@@ -23,9 +23,9 @@ double fly_from_vehicle_state(const Config& config) {
   Controller controller(params, config);
   const quadctl::RigidBodyModeld plant(params);
   const auto circle = quadctl::AscendingCircle<double>::from_degrees(2160.0, 20.0, 1.0, 0.1, 0.0);
-  quadctl::PaperStated start;
+  quadctl::EulerStated start;
   start.position = quadctl::Vector3<double>(0.0, 1.0, 0.0);
-  quadctl::RigidBodyStated x = quadctl::RigidBodyModeld::from_paper_state(start);
+  quadctl::RigidBodyStated x = quadctl::RigidBodyModeld::from_euler_state(start);
   const double dt = 0.01;
   double sum = 0.0;
   int count = 0;
@@ -73,7 +73,7 @@ TYPED_TEST(VehicleStateStep, SameCommandAsTheEulerForm) {
   const quadctl::QuadrotorParameters<S> params;
   quadctl::StateTransformationController<S> a(params, {});
   quadctl::StateTransformationController<S> b(params, {});
-  quadctl::PaperState<S> euler_form;
+  quadctl::EulerState<S> euler_form;
   euler_form.position = quadctl::Vector3<S>(S(0.1), S(0.9), S(-0.2));
   euler_form.velocity = quadctl::Vector3<S>(S(0.3), S(-0.1), S(0.05));
   euler_form.euler = quadctl::Vector3<S>(S(0.2), S(-0.15), S(2.5));

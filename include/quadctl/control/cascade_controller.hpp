@@ -1,41 +1,57 @@
 /// @file
-/// The composed controller: altitude, position and attitude loops, the reference-angle
-/// derivatives, the guards and the rotor map, in one noexcept step.
+/// The composed controller: altitude loop, a position law, the reference-angle derivatives, an
+/// attitude law, the guards and the rotor map, in one noexcept step. The position and attitude
+/// laws are policies whose contracts are written and checked in control/controller_concepts.hpp.
 ///
 /// Frame and convention block
-/// - Input: the paper's state form (PaperState: world position/velocity, ZYX Euler angles
+/// - Input: the Euler state form (EulerState: world position/velocity, ZYX Euler angles
 ///   and their rates; z up) and a TrajectorySample. A rigid-body state is converted first
-///   (to_paper_state).
+///   (to_euler_state).
 /// - Output: (u1, u2, u3, u4) [N, N m] as the rotors will really give them, rotor speeds
 ///   [rad/s], and diagnostics. Every output is finite, always.
-/// - Order of one step: altitude (eqs. (7)–(11), (14)) → yaw (eqs. (32), (34)) → position
-///   and reference roll/pitch (eqs. (15)–(25), or SAA) → roll/pitch (eqs. (27)–(31), (33))
-///   → torque mapping → rotor map.
+/// - Order of one step: altitude (eqs. (7)–(11), (14)) → yaw (eqs. (32), (34)) → position law
+///   and reference roll/pitch (eqs. (15)–(25); or the SAA of paper/small_angle_law.hpp) →
+///   attitude law (eqs. (26)–(34) with a torque mapping; or geometric SO(3)) → rotor map.
 #pragma once
 
-#include "quadctl/control/attitude_backstepping.hpp"
+#include "quadctl/control/attitude/attitude_command.hpp"
+#include "quadctl/control/attitude/euler_backstepping.hpp"
+#include "quadctl/control/attitude/geometric_so3.hpp"
 #include "quadctl/control/command_filter.hpp"
 #include "quadctl/control/control_output.hpp"
+#include "quadctl/control/controller_concepts.hpp"
 #include "quadctl/control/controller_config.hpp"
-#include "quadctl/control/position_laws.hpp"
+#include "quadctl/control/position/position_command.hpp"
+#include "quadctl/control/position/state_transformation_law.hpp"
 #include "quadctl/control/reference_attitude.hpp"
 #include "quadctl/control/vehicle_state_input.hpp"
 #include "quadctl/core/status.hpp"
-#include "quadctl/model/paper_model.hpp"
-#include "quadctl/model/paper_state.hpp"
-#include "quadctl/model/rotor_map.hpp"
+#include "quadctl/geometry/euler_state.hpp"
+#include "quadctl/geometry/rotation.hpp"
 #include "quadctl/trajectory/trajectory_sample.hpp"
+#include "quadctl/vehicle/rotor_map.hpp"
 
 #include <algorithm>
 
 namespace quadctl {
 
-/// Cascade controller for a position law (StateTransformationLaw or SmallAngleLaw).
+/// Cascade controller for a position law (StateTransformationLaw; the paper's SmallAngleLaw) and
+/// an attitude law (EulerBacksteppingAttitude, the paper's; GeometricSo3Attitude).
 /// Holds only fixed-size state (the command filter and the last Ωr); no allocation.
-template <class Scalar, class PositionLaw>
+template <class Scalar, class PositionLaw, class AttitudeLaw = EulerBacksteppingAttitude>
 class CascadeController {
+  static_assert(
+      is_position_law<PositionLaw, Scalar>::value,
+      "PositionLaw does not fulfil the PositionLaw contract (control/controller_concepts.hpp)");
+  static_assert(
+      is_attitude_law<AttitudeLaw, Scalar>::value,
+      "AttitudeLaw does not fulfil the AttitudeLaw contract (control/controller_concepts.hpp)");
+
  public:
   using Output = ControlOutput<Scalar>;
+  using Config = ControllerConfig<Scalar>;
+  using PositionLawType = PositionLaw;
+  using AttitudeLawType = AttitudeLaw;
 
   CascadeController(const QuadrotorParameters<Scalar>& params,
                     const ControllerConfig<Scalar>& config) noexcept
@@ -47,9 +63,9 @@ class CascadeController {
                     ? config.filter_natural_frequency
                     : Scalar(1),
                 is_positive_finite(config.control_period) ? config.control_period : Scalar(1)),
-        model_coeff_(params),
+        attitude_constants_(params, config),
         rotor_coeff_(params),
-        inertia_(params.inertia_xx, params.inertia_yy, params.inertia_zz),
+        inv_mass_(Scalar(1) / params.mass),
         tan_max_tilt_(std::tan(config.limits.max_reference_tilt)),
         max_thrust_(params.max_thrust()) {}
 
@@ -63,7 +79,11 @@ class CascadeController {
   /// The one cycle time of this controller [s]: step() must be called at this period
   /// (simulate() refuses to run a controller whose period differs from its own).
   Scalar control_period() const noexcept { return config_.control_period; }
+  /// The position law's name (for the default Euler backstepping attitude law, as the CLI spells
+  /// the controller).
   static constexpr const char* name() noexcept { return PositionLaw::kName; }
+  /// The attitude law's name.
+  static constexpr const char* attitude_law_name() noexcept { return AttitudeLaw::kName; }
 
   /// Forgets the command filter and the last rotor speeds (call before a new flight).
   void reset() noexcept {
@@ -79,7 +99,7 @@ class CascadeController {
   }
 
   /// One control step. Always finite output; see ControlOutput::status.
-  Status step(const PaperState<Scalar>& x, const TrajectorySample<Scalar>& ref,
+  Status step(const EulerState<Scalar>& x, const TrajectorySample<Scalar>& ref,
               Output& out) noexcept {
     const Status status = detail::guarded_step(
         params_check_.ok && config_check_.ok, x.is_finite(), ref.is_finite(), params_, rotor_coeff_,
@@ -94,7 +114,7 @@ class CascadeController {
   }
 
  private:
-  void compute(const PaperState<Scalar>& x, const TrajectorySample<Scalar>& ref,
+  void compute(const EulerState<Scalar>& x, const TrajectorySample<Scalar>& ref,
                Output& out) noexcept {
     const BacksteppingGains<Scalar>& g = config_.gains;
     const ControllerLimits<Scalar>& lim = config_.limits;
@@ -109,10 +129,14 @@ class CascadeController {
     Scalar collective = params_.gravity + alt.command;
     // With u1 from eq. (11) the altitude loop is feedback-linearised: z̈ = a_z exactly, so
     // ë1 = a_z − z̈_d, and the derivatives of ũ1 follow exactly.
-    const Vector2<Scalar> pdz = pd_equivalent_gains(g.k1, g.k2);
-    const CommandDerivatives<Scalar, Scalar> dcol = pd_command_derivatives(
-        pdz.x(), pdz.y(), de1, alt.command - ref.acceleration.z(), ref.jerk.z(), ref.snap.z());
-    ValueRateAccel<Scalar> col{collective, dcol.rate, dcol.accel};
+    // kFlatness takes ũ1's derivatives from the reference alone (z⃛_d, z⁗_d).
+    ValueRateAccel<Scalar> col{collective, ref.jerk.z(), ref.snap.z()};
+    if (config_.derivatives != ReferenceDerivatives::kFlatness) {
+      const Vector2<Scalar> pdz = pd_equivalent_gains(g.k1, g.k2);
+      const CommandDerivatives<Scalar, Scalar> dcol = pd_command_derivatives(
+          pdz.x(), pdz.y(), de1, alt.command - ref.acceleration.z(), ref.jerk.z(), ref.snap.z());
+      col = ValueRateAccel<Scalar>{collective, dcol.rate, dcol.accel};
+    }
     // An altitude command that overflowed (±inf, or NaN from inf − inf) says nothing about
     // where the exact value lies (an intermediate may overflow while the result is finite):
     // the step is an error, never a floored command.
@@ -140,26 +164,21 @@ class CascadeController {
     }
 
     // Yaw first: its commanded acceleration is the model-predicted ψ̈ for the transformation.
-    const Vector3<Scalar> f_drift =
-        detail::paper_model_drift(model_coeff_, x.euler_rate, last_omega_r_);
     const BacksteppingTerms<Scalar> yaw = yaw_backstepping(
         g, x.euler.z(), x.euler_rate.z(), ref.yaw, ref.yaw_rate, ref.yaw_acceleration);
     const ValueRateAccel<Scalar> yaw_jet{x.euler.z(), x.euler_rate.z(), yaw.command};
 
-    // Position, eqs. (19)–(22): commanded horizontal acceleration T2 u_p.
-    const Vector2<Scalar> e3 = x.position.template head<2>() - ref.position.template head<2>();
-    const Vector2<Scalar> de3 = x.velocity.template head<2>() - ref.velocity.template head<2>();
-    const Vector2<Scalar> ref_acc = ref.acceleration.template head<2>();
-    const BacksteppingTerms<Vector2<Scalar>> pos =
-        PositionLaw::horizontal_command(config_, e3, de3, ref_acc);
-    // Its derivatives: ë3 from the model-predicted acceleration R e_z u1/m (eq. (15)).
-    const Vector2<Scalar> predicted_acc =
-        thrust_direction(trig).template head<2>() * (u1 * model_coeff_.inv_mass);
-    const Vector2<Scalar> pd = PositionLaw::pd_gains(config_);
-    const CommandDerivatives<Scalar, Vector2<Scalar>> dpos = pd_command_derivatives(
-        pd.x(), pd.y(), de3, Vector2<Scalar>(predicted_acc - ref_acc),
-        Vector2<Scalar>(ref.jerk.template head<2>()), Vector2<Scalar>(ref.snap.template head<2>()));
-    ValueRateAccel<Vector2<Scalar>> a_jet{pos.command, dpos.rate, dpos.accel};
+    // Position, eqs. (19)–(22): commanded horizontal acceleration T2 u_p with its derivatives;
+    // for kAnalytic through the model-predicted acceleration R e_z u1/m (eq. (15)).
+    HorizontalLoopInput<Scalar> loop;
+    loop.error = x.position.template head<2>() - ref.position.template head<2>();
+    loop.error_rate = x.velocity.template head<2>() - ref.velocity.template head<2>();
+    loop.reference_accel = ref.acceleration.template head<2>();
+    loop.reference_jerk = ref.jerk.template head<2>();
+    loop.reference_snap = ref.snap.template head<2>();
+    loop.predicted_accel = thrust_direction(trig).template head<2>() * (u1 * inv_mass_);
+    const HorizontalCommand<Scalar> pos = PositionLaw::horizontal_command(config_, loop);
+    ValueRateAccel<Vector2<Scalar>> a_jet = pos.accel;
     if (at_floor) {
       // At the ũ1 floor the reference angles are a guarded fallback, as under the tilt limit:
       // their derivatives would divide by the floor (which may be tiny, and overflow) and are not
@@ -174,50 +193,46 @@ class CascadeController {
         PositionLaw::reference(a_jet, col, yaw_jet, trig.sy, trig.cy, params_.gravity,
                                lim.max_reference_tilt, tan_max_tilt_);
     out.status.merge(ra.status);
-    Vector3<Scalar> ref_euler(ra.angle.x(), ra.angle.y(), ref.yaw);
-    Vector3<Scalar> ref_rate(ra.rate.x(), ra.rate.y(), ref.yaw_rate);
-    Vector3<Scalar> ref_accel(ra.accel.x(), ra.accel.y(), ref.yaw_acceleration);
+    AttitudeReference<Scalar> att_ref{
+        Vector3<Scalar>(ra.angle.x(), ra.angle.y(), ref.yaw),
+        Vector3<Scalar>(ra.rate.x(), ra.rate.y(), ref.yaw_rate),
+        Vector3<Scalar>(ra.accel.x(), ra.accel.y(), ref.yaw_acceleration)};
     switch (config_.derivatives) {
       case ReferenceDerivatives::kAnalytic:
+      case ReferenceDerivatives::kFlatness:
         break;
       case ReferenceDerivatives::kCommandFilter:
         filter_.update(ra.angle);
-        ref_euler.template head<2>() = filter_.value();
-        ref_rate.template head<2>() = filter_.rate();
-        ref_accel.template head<2>() = filter_.accel();
+        att_ref.euler.template head<2>() = filter_.value();
+        att_ref.euler_rate.template head<2>() = filter_.rate();
+        att_ref.euler_accel.template head<2>() = filter_.accel();
         break;
       case ReferenceDerivatives::kNone:
-        ref_rate.template head<2>().setZero();
-        ref_accel.template head<2>().setZero();
+        att_ref.euler_rate.template head<2>().setZero();
+        att_ref.euler_accel.template head<2>().setZero();
         break;
     }
 
-    // Roll and pitch, eqs. (27)–(31), (33); the yaw terms repeat eqs. (32), (34).
-    const AttitudeTerms<Scalar> att = attitude_backstepping(
-        g, x.euler, x.euler_rate, Vector2<Scalar>(ref_euler.template head<2>()),
-        Vector2<Scalar>(ref_rate.template head<2>()), Vector2<Scalar>(ref_accel.template head<2>()),
-        yaw);
-    Vector3<Scalar> torque;
-    if (config_.torque_mapping == TorqueMapping::kRigidBody) {
-      torque = torques_for_rigid_body(params_, trig, x.euler_rate, last_omega_r_, att.euler_accel);
-    } else {
-      // u_i = I_ii (Θ̈_des,i − f_i): eqs. (30)–(32), exact for the paper's model, eq. (3).
-      torque = inertia_.cwiseProduct(att.euler_accel - f_drift);
-    }
+    // The attitude law: eqs. (26)–(34) and a torque mapping, or geometric SO(3).
+    const AttitudeCommand<Scalar> att = AttitudeLaw::torque(config_, attitude_constants_, params_,
+                                                            x, trig, att_ref, yaw, last_omega_r_);
 
-    out.requested_input = Vector4<Scalar>(u1, torque.x(), torque.y(), torque.z());
+    out.requested_input = Vector4<Scalar>(u1, att.torque.x(), att.torque.y(), att.torque.z());
     const RotorCommand<Scalar> rotors =
         detail::input_to_rotor_speeds(params_, rotor_coeff_, out.requested_input);
     out.status.merge(rotors.status);
-    out.input = rotors.achieved.u;
+    out.achieved_input = rotors.achieved.u;
     out.rotor_speed = rotors.speed;
     out.omega_r = rotors.achieved.omega_r;
-    out.reference_euler = ref_euler;
-    out.reference_euler_rate = ref_rate;
-    out.reference_euler_accel = ref_accel;
-    out.errors << alt.outer_error, alt.inner_error, pos.outer_error, pos.inner_error,
-        att.outer_error.x(), att.inner_error.x(), att.outer_error.y(), att.inner_error.y(),
-        att.outer_error.z(), att.inner_error.z();
+    out.reference_euler = att_ref.euler;
+    out.reference_euler_rate = att_ref.euler_rate;
+    out.reference_euler_accel = att_ref.euler_accel;
+    out.errors.altitude = alt.outer_error;
+    out.errors.altitude_rate = alt.inner_error;
+    out.errors.position = pos.terms.outer_error;
+    out.errors.velocity = pos.terms.inner_error;
+    out.errors.attitude = att.attitude_error;
+    out.errors.attitude_rate = att.rate_error;
     out.commanded_accel = Vector3<Scalar>(ra.horizontal_accel.x(), ra.horizontal_accel.y(),
                                           collective - params_.gravity);
     out.collective_accel = collective;
@@ -229,24 +244,26 @@ class CascadeController {
   Validation config_check_;
   CommandFilter<Scalar, 2> filter_;
   // Per-configuration constants hoisted out of the per-step path (no division, no tan).
-  detail::PaperModelCoefficients<Scalar> model_coeff_;
+  typename AttitudeLaw::template Constants<Scalar> attitude_constants_;
   detail::RotorMapCoefficients<Scalar> rotor_coeff_;
-  Vector3<Scalar> inertia_;  ///< (I_xx, I_yy, I_zz)
-  Scalar tan_max_tilt_;      ///< tan(limits.max_reference_tilt)
-  Scalar max_thrust_;        ///< 4 b Ω_max² [N]
+  Scalar inv_mass_;      ///< 1/m [1/kg]
+  Scalar tan_max_tilt_;  ///< tan(limits.max_reference_tilt)
+  Scalar max_thrust_;    ///< 4 b Ω_max² [N]
   Scalar last_omega_r_ = Scalar(0);
 };
 
-/// The paper's controller: backstepping with the exact state transformation.
+/// The paper's controller: backstepping with the exact state transformation, Euler backstepping
+/// attitude.
 template <class Scalar>
 using StateTransformationController = CascadeController<Scalar, StateTransformationLaw>;
-/// The paper's baseline: PD position control with the small-angle assumption.
+/// The state transformation's position law with the geometric SO(3) attitude law.
 template <class Scalar>
-using SmallAnglePdController = CascadeController<Scalar, SmallAngleLaw>;
+using StateTransformationSo3Controller =
+    CascadeController<Scalar, StateTransformationLaw, GeometricSo3Attitude>;
 
 using StateTransformationControllerd = StateTransformationController<double>;
 using StateTransformationControllerf = StateTransformationController<float>;
-using SmallAnglePdControllerd = SmallAnglePdController<double>;
-using SmallAnglePdControllerf = SmallAnglePdController<float>;
+using StateTransformationSo3Controllerd = StateTransformationSo3Controller<double>;
+using StateTransformationSo3Controllerf = StateTransformationSo3Controller<float>;
 
 }  // namespace quadctl

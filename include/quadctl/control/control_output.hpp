@@ -4,21 +4,51 @@
 ///
 /// Frame and convention block: (u1..u4) are the collective thrust [N] along body +z and the
 /// body torques about +x, +y, +z [N m]; rotor speeds [rad/s] in the "+" layout of
-/// model/rotor_map.hpp; reference Euler angles ZYX [rad]; world frame z up.
+/// vehicle/rotor_map.hpp; reference Euler angles ZYX [rad]; world frame z up.
 #pragma once
 
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/status.hpp"
-#include "quadctl/model/parameters.hpp"
-#include "quadctl/model/rotor_map.hpp"
+#include "quadctl/vehicle/parameters.hpp"
+#include "quadctl/vehicle/rotor_map.hpp"
 
 namespace quadctl {
+
+/// The tracking errors of one step, per loop: the tracked quantity's error ("outer") and the
+/// error of its rate against the rate the outer loop asks for ("inner").
+/// Cascade: eqs. (7), (9), (19), (21), (27), (29) and their pitch and yaw counterparts.
+/// Geometric controller: e_x, e_v (Lee et al. 2010) and e_R, e_Ω.
+template <class Scalar>
+struct TrackingErrors {
+  Scalar altitude = Scalar(0);                         ///< e1 = z − z_d [m]; geometric: e_x,z
+  Scalar altitude_rate = Scalar(0);                    ///< e2 = ż − x̄6 [m/s]; geometric: e_v,z
+  Vector2<Scalar> position = Vector2<Scalar>::Zero();  ///< e3 = (x, y) − (x_d, y_d) [m]
+  Vector2<Scalar> velocity = Vector2<Scalar>::Zero();  ///< e4 = (ẋ, ẏ) − V̄ [m/s]; geometric: e_v
+  /// (e7, e9, e11) = Θ − Θ_d (yaw wrapped) [rad]; geometric SO(3) law: e_R (body) [rad].
+  Vector3<Scalar> attitude = Vector3<Scalar>::Zero();
+  /// (e8, e10, e12) = Θ̇ − (x̄8, x̄10, x̄12) [rad/s]; geometric SO(3) law: e_Ω (body) [rad/s].
+  Vector3<Scalar> attitude_rate = Vector3<Scalar>::Zero();
+
+  /// (e1, e2, e3x, e3y, e4x, e4y, e7, e8, e9, e10, e11, e12): Section III's order, as the CSV
+  /// writes them.
+  Eigen::Matrix<Scalar, 12, 1> packed() const noexcept {
+    Eigen::Matrix<Scalar, 12, 1> v;
+    v << altitude, altitude_rate, position.x(), position.y(), velocity.x(), velocity.y(),
+        attitude.x(), attitude_rate.x(), attitude.y(), attitude_rate.y(), attitude.z(),
+        attitude_rate.z();
+    return v;
+  }
+  bool is_finite() const noexcept {
+    return all_finite(position, velocity, attitude, attitude_rate, altitude, altitude_rate);
+  }
+};
 
 /// Everything one control step produces.
 template <class Scalar>
 struct ControlOutput {
-  /// (u1, u2, u3, u4) that the commanded rotor speeds give [N, N m].
-  Vector4<Scalar> input = Vector4<Scalar>::Zero();
+  /// (u1, u2, u3, u4) that the commanded rotor speeds really give [N, N m]: the achieved
+  /// wrench, after the rotor saturation.
+  Vector4<Scalar> achieved_input = Vector4<Scalar>::Zero();
   /// (u1..u4) the laws asked for, before rotor saturation.
   Vector4<Scalar> requested_input = Vector4<Scalar>::Zero();
   /// Rotor speeds to command [rad/s], within the rotor limits (all zero, motors off, after
@@ -32,8 +62,8 @@ struct ControlOutput {
   Vector3<Scalar> reference_euler_rate = Vector3<Scalar>::Zero();
   /// Their second derivatives [rad/s²].
   Vector3<Scalar> reference_euler_accel = Vector3<Scalar>::Zero();
-  /// (e1, e2, e3x, e3y, e4x, e4y, e7, e8, e9, e10, e11, e12) of Section III.
-  Eigen::Matrix<Scalar, 12, 1> errors = Eigen::Matrix<Scalar, 12, 1>::Zero();
+  /// The tracking errors of every loop.
+  TrackingErrors<Scalar> errors;
   /// Commanded acceleration (a_x, a_y, a_z) [m/s²], after the tilt limit.
   Vector3<Scalar> commanded_accel = Vector3<Scalar>::Zero();
   /// ũ1 = g + a_z, eq. (14), after its floor [m/s²].
@@ -43,8 +73,10 @@ struct ControlOutput {
 
   /// True when every numeric field is finite (one reduction, one comparison).
   bool is_finite() const noexcept {
-    return all_finite(input, requested_input, rotor_speed, reference_euler, reference_euler_rate,
-                      reference_euler_accel, errors, commanded_accel, omega_r, collective_accel);
+    return all_finite(achieved_input, requested_input, rotor_speed, reference_euler,
+                      reference_euler_rate, reference_euler_accel, errors.position, errors.velocity,
+                      errors.attitude, errors.attitude_rate, commanded_accel, omega_r,
+                      collective_accel, errors.altitude, errors.altitude_rate);
   }
 };
 
@@ -62,7 +94,7 @@ Status write_hover_fallback(const QuadrotorParameters<Scalar>& params,
   const Vector4<Scalar> hover(params.mass * params.gravity, Scalar(0), Scalar(0), Scalar(0));
   const RotorCommand<Scalar> rotors = input_to_rotor_speeds(params, rotor_coeff, hover);
   out.requested_input = hover;
-  out.input = rotors.achieved.u;
+  out.achieved_input = rotors.achieved.u;
   out.rotor_speed = rotors.speed;
   out.omega_r = rotors.achieved.omega_r;
   out.collective_accel = params.gravity;

@@ -7,7 +7,7 @@
 #include "quadctl/control/backstepping_step.hpp"
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/validation.hpp"
-#include "quadctl/model/parameters.hpp"
+#include "quadctl/vehicle/parameters.hpp"
 
 namespace quadctl {
 
@@ -74,6 +74,12 @@ enum class ReferenceDerivatives {
   kCommandFilter,
   /// Zero derivatives: what a naive implementation does. For the ablation only.
   kNone,
+  /// Chain rule through eqs. (14)–(25) with the commanded acceleration's derivatives taken from
+  /// the reference alone (differential flatness: ȧ = P⃛_d, ä = P⁗_d, ũ1' = z⃛_d, ũ1'' = z⁗_d), no
+  /// model prediction and no feedback terms: exact when the tracking errors vanish, and blind to
+  /// what the model mispredicts (wind, latency, rotor lag). The geometric controller's
+  /// feed-forward is of this kind.
+  kFlatness,
 };
 
 /// How the attitude loop turns desired Euler-angle accelerations into body torques.
@@ -168,7 +174,8 @@ Validation validate(const ControllerConfig<Scalar>& c) noexcept {
   if (!limits.ok) return limits;
   if (c.derivatives != ReferenceDerivatives::kAnalytic &&
       c.derivatives != ReferenceDerivatives::kCommandFilter &&
-      c.derivatives != ReferenceDerivatives::kNone)
+      c.derivatives != ReferenceDerivatives::kNone &&
+      c.derivatives != ReferenceDerivatives::kFlatness)
     return Validation::fail("derivatives", "unknown ReferenceDerivatives value");
   if (c.torque_mapping != TorqueMapping::kPaperModel &&
       c.torque_mapping != TorqueMapping::kRigidBody)

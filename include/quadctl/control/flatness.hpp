@@ -7,7 +7,7 @@
 /// Frame and convention block
 /// - World frame E: z up, gravity −g e_z. Body frame B: the rotors push along body +z.
 /// - R maps body to world. Its columns are the body axes in E: b1 = R e_x, b2 = R e_y,
-///   b3 = R e_z. ZYX Euler angles: R = Rz(ψ) Ry(θ) Rx(φ) (model/rotation.hpp).
+///   b3 = R e_z. ZYX Euler angles: R = Rz(ψ) Ry(θ) Rx(φ) (geometry/rotation.hpp).
 /// - Ω = (p, q, r) is the body-frame angular velocity [rad/s]: Ṙ = R Ω̂, with
 ///   Ω̂ = hat(Ω) the skew matrix (Ω̂ v = Ω × v) and vee(hat(Ω)) = Ω.
 /// - Translational dynamics (the translational part of eq. (3), and of eqs. (1)–(2)):

@@ -6,8 +6,8 @@
 /// Frame and convention block
 /// - World frame E: z up, gravity −g e_z (Lee et al. use z down; every sign below is for z up).
 ///   Body frame B: thrust along body +z. R = Rz(ψ) Ry(θ) Rx(φ) maps body to world.
-/// - Input: PaperState (world position and velocity, ZYX Euler angles and rates). The law
-///   works on R = R(Θ) (model/rotation.hpp) and the body rate ω = W(Θ) Θ̇.
+/// - Input: EulerState (world position and velocity, ZYX Euler angles and rates). The law
+///   works on R = R(Θ) (geometry/rotation.hpp) and the body rate ω = W(Θ) Θ̇.
 /// - Plant it is written for: the Newton-Euler rigid body, eqs. (1)–(2):
 ///   m P̈ = u1 R e_z − m g e_z, J ω̇ + ω × (J ω + J_r Ω_r e_z) = M, J = diag(I_xx, I_yy, I_zz).
 /// - Output: (u1, M) [N, N m] as the rotors really give them, rotor speeds [rad/s] and the
@@ -35,6 +35,7 @@
 /// Default gains, matched to the cascade's poles (derivation at GeometricGains).
 #pragma once
 
+#include "quadctl/control/attitude/geometric_so3.hpp"
 #include "quadctl/control/control_output.hpp"
 #include "quadctl/control/controller_config.hpp"
 #include "quadctl/control/flatness.hpp"
@@ -42,11 +43,11 @@
 #include "quadctl/control/vehicle_state_input.hpp"
 #include "quadctl/core/status.hpp"
 #include "quadctl/core/validation.hpp"
-#include "quadctl/model/paper_state.hpp"
-#include "quadctl/model/parameters.hpp"
-#include "quadctl/model/rotation.hpp"
-#include "quadctl/model/rotor_map.hpp"
+#include "quadctl/geometry/euler_state.hpp"
+#include "quadctl/geometry/rotation.hpp"
 #include "quadctl/trajectory/trajectory_sample.hpp"
+#include "quadctl/vehicle/parameters.hpp"
+#include "quadctl/vehicle/rotor_map.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -191,11 +192,10 @@ class GeometricController {
   ///   θ_d = atan2(−R_d,31, √(R_d,32² + R_d,33²)) ∈ [−π/2, π/2], ψ_d = ref.yaw (equal to the
   ///   yaw of R_d mod 2π by construction; unwrapped like the cascade's);
   ///   reference_euler_rate = T(Θ_d) Ω_d; reference_euler_accel = T(Θ_d)(Ω̇_d − Ẇ Θ̇_d).
-  /// - errors, mapped onto the cascade's (outer, inner) slots per loop:
-  ///   (e_x,z, e_v,z, e_x,x, e_x,y, e_v,x, e_v,y, e_R,x, e_Ω,x, e_R,y, e_Ω,y, e_R,z, e_Ω,z).
+  /// - errors: e_x, e_v (altitude and horizontal parts) and e_R, e_Ω (TrackingErrors).
   /// - commanded_accel = F_des/m − g e_z (after the guards) [m/s²];
   ///   collective_accel = |F_des|/m [m/s²].
-  Status step(const PaperState<Scalar>& x, const TrajectorySample<Scalar>& ref,
+  Status step(const EulerState<Scalar>& x, const TrajectorySample<Scalar>& ref,
               Output& out) noexcept {
     const Status status = detail::guarded_step(
         params_check_.ok && config_check_.ok, x.is_finite(), ref.is_finite(), params_, rotor_coeff_,
@@ -205,7 +205,7 @@ class GeometricController {
   }
 
  private:
-  void compute(const PaperState<Scalar>& x, const TrajectorySample<Scalar>& ref,
+  void compute(const EulerState<Scalar>& x, const TrajectorySample<Scalar>& ref,
                Output& out) noexcept {
     const ControllerLimits<Scalar>& lim = config_.limits;
     // The law itself holds at every attitude; the flag reports that the Euler state form
@@ -252,19 +252,13 @@ class GeometricController {
                                   ref.yaw, ref.yaw_rate, ref.yaw_acceleration);
     const Matrix3<Scalar>& rd = flat.rotation;
 
-    // 4. Attitude errors (body frame) and the moment [N m].
-    const Matrix3<Scalar> rt_rd = rot.transpose() * rd;
-    // e_R = ½ vee(R_dᵀ R − Rᵀ R_d): for a rotation error of angle α about a unit axis a,
-    // e_R = sin α · a.
-    const Vector3<Scalar> e_r = Scalar(0.5) * vee(Matrix3<Scalar>(rd.transpose() * rot - rt_rd));
-    const Vector3<Scalar> omega_d = rt_rd * flat.body_rate;       // Rᵀ R_d Ω_d
-    const Vector3<Scalar> omega_d_dot = rt_rd * flat.body_accel;  // Rᵀ R_d Ω̇_d
-    const Vector3<Scalar> e_w = omega - omega_d;
-    Vector3<Scalar> momentum = inertia_.cwiseProduct(omega);
-    momentum.z() += params_.rotor_inertia * last_omega_r_;  // + J_r Ω_r e_z
-    const Vector3<Scalar> moment =
-        -kr_.cwiseProduct(e_r) - kw_.cwiseProduct(e_w) + omega.cross(momentum) -
-        inertia_.cwiseProduct(Vector3<Scalar>(omega.cross(omega_d) - omega_d_dot));
+    // 4. Attitude errors (body frame) and the moment [N m] (control/attitude/geometric_so3.hpp).
+    const AttitudeCommand<Scalar> attitude =
+        geometric_so3_moment(rot, omega, rd, flat.body_rate, flat.body_accel, inertia_,
+                             params_.rotor_inertia * last_omega_r_, kr_, kw_);
+    const Vector3<Scalar>& e_r = attitude.attitude_error;
+    const Vector3<Scalar>& e_w = attitude.rate_error;
+    const Vector3<Scalar>& moment = attitude.torque;
 
     // 5. Thrust along the current body z, then the rotor map.
     const Scalar u1 = force.dot(rot.col(2));
@@ -272,7 +266,7 @@ class GeometricController {
     const RotorCommand<Scalar> rotors =
         detail::input_to_rotor_speeds(params_, rotor_coeff_, out.requested_input);
     out.status.merge(rotors.status);
-    out.input = rotors.achieved.u;
+    out.achieved_input = rotors.achieved.u;
     out.rotor_speed = rotors.speed;
     out.omega_r = rotors.achieved.omega_r;
 
@@ -295,8 +289,12 @@ class GeometricController {
     out.reference_euler_accel =
         t_d * (flat.body_accel - body_rate_matrix_derivative(trig_d, out.reference_euler_rate) *
                                      out.reference_euler_rate);
-    out.errors << ex.z(), ev.z(), ex.x(), ex.y(), ev.x(), ev.y(), e_r.x(), e_w.x(), e_r.y(),
-        e_w.y(), e_r.z(), e_w.z();
+    out.errors.altitude = ex.z();
+    out.errors.altitude_rate = ev.z();
+    out.errors.position = ex.template head<2>();
+    out.errors.velocity = ev.template head<2>();
+    out.errors.attitude = e_r;
+    out.errors.attitude_rate = e_w;
     out.commanded_accel = thrust;
     out.commanded_accel.z() -= params_.gravity;
     out.collective_accel = flat.thrust_per_mass;

@@ -1,8 +1,9 @@
 /// @file
-/// Reference roll and pitch from a commanded acceleration: the exact state transformation
-/// (eqs. (14)–(25)) and the small-angle assumption (SAA, docs/scenarios-and-metrics.md S5), each
-/// with the analytic first and second time derivatives that the attitude loop needs (docs/errata.md
-/// E6.3).
+/// Reference roll and pitch from a commanded acceleration by the exact state transformation
+/// (eqs. (14)–(25)), with the analytic first and second time derivatives that the attitude loop
+/// needs (docs/errata.md E6.3); the tools the other references share (ValueRateAccel, the yaw
+/// rotation, the tilt limit on a ratio). The small-angle reference of the paper's baseline is in
+/// paper/small_angle_law.hpp.
 ///
 /// Frame and convention block
 /// - World frame E, z up; ZYX Euler angles; the commanded acceleration is
@@ -195,53 +196,6 @@ ReferenceAttitude<Scalar> state_transformation_reference(ValueRateAccel<Vector2<
                                                          Scalar max_tilt) noexcept {
   const SinCos<Scalar> sc(yaw.value);
   return detail::state_transformation_reference(a, collective, yaw, sc.s, sc.c, std::tan(max_tilt));
-}
-
-namespace detail {
-
-/// quadctl::small_angle_reference with sin ψ and cos ψ given.
-template <class Scalar>
-ReferenceAttitude<Scalar> small_angle_reference(ValueRateAccel<Vector2<Scalar>> a,
-                                                const ValueRateAccel<Scalar>& yaw, Scalar sin_yaw,
-                                                Scalar cos_yaw, Scalar gravity,
-                                                Scalar max_tilt) noexcept {
-  ReferenceAttitude<Scalar> out;
-  // x = a / g, limited to |x| ≤ max tilt on the ratio itself (g · max tilt could overflow or be
-  // subnormal for extreme g), then (θ_d, φ_d) = M(ψ) x.
-  const Scalar inv_g = Scalar(1) / gravity;
-  ValueRateAccel<Vector2<Scalar>> x;
-  const bool limited = detail::limit_ratio(a.value, gravity, inv_g, max_tilt, x.value);
-  if (limited) {
-    out.status.set(StatusFlag::kReferenceTiltLimited);
-    const Scalar max = std::numeric_limits<Scalar>::max();
-    out.horizontal_accel = (x.value * gravity).cwiseMax(-max).cwiseMin(max);
-    x.rate.setZero();
-    x.accel.setZero();
-  } else {
-    out.horizontal_accel = a.value;
-    x.rate = a.rate * inv_g;
-    x.accel = a.accel * inv_g;
-  }
-  const ValueRateAccel<Vector2<Scalar>> h = detail::rotate_by_yaw(x, yaw, sin_yaw, cos_yaw);
-  out.angle = Vector2<Scalar>(h.value.y(), h.value.x());
-  if (!limited) {
-    out.rate = Vector2<Scalar>(h.rate.y(), h.rate.x());
-    out.accel = Vector2<Scalar>(h.accel.y(), h.accel.x());
-  }
-  return out;
-}
-
-}  // namespace detail
-
-/// Small-angle assumption (SAA, docs/scenarios-and-metrics.md S5): θ_d = (a_x cψ + a_y sψ)/g,
-/// φ_d = (a_x sψ − a_y cψ)/g, i.e. (θ_d, φ_d) = M(ψ) a / g; derivatives by the same linear map.
-/// The tilt limit bounds |a|/g, hence both |φ_d| and |θ_d|.
-template <class Scalar>
-ReferenceAttitude<Scalar> small_angle_reference(ValueRateAccel<Vector2<Scalar>> a,
-                                                const ValueRateAccel<Scalar>& yaw, Scalar gravity,
-                                                Scalar max_tilt) noexcept {
-  const SinCos<Scalar> sc(yaw.value);
-  return detail::small_angle_reference(a, yaw, sc.s, sc.c, gravity, max_tilt);
 }
 
 }  // namespace quadctl

@@ -11,8 +11,8 @@
 
 #include "quadctl/control/control_output.hpp"
 #include "quadctl/core/status.hpp"
+#include "quadctl/geometry/euler_state.hpp"
 #include "quadctl/geometry/vehicle_state.hpp"
-#include "quadctl/model/paper_state.hpp"
 #include "quadctl/trajectory/trajectory_sample.hpp"
 
 #include <limits>
@@ -25,8 +25,8 @@ template <class Controller, class Scalar>
 Status step_from_vehicle_state(Controller& controller, const VehicleState<Scalar>& x,
                                const TrajectorySample<Scalar>& ref,
                                ControlOutput<Scalar>& out) noexcept {
-  PaperState<Scalar> euler_form;
-  const ConversionStatus conversion = to_paper_state(x, euler_form);
+  EulerState<Scalar> euler_form;
+  const ConversionStatus conversion = to_euler_state(x, euler_form);
   if (!conversion.valid) {
     // The controller's own non-finite-state path: the same fallback and flags as a NaN state.
     euler_form.position.setConstant(std::numeric_limits<Scalar>::quiet_NaN());

@@ -10,7 +10,7 @@
 ///   constructor takes w first while its storage is x, y, z, w). Body rates FRD
 ///   (vehicle_angular_velocity.xyz, vehicle_odometry.angular_velocity).
 /// - Units: m, m/s, rad, rad/s. All maps here are fixed axis relabellings: no estimator state,
-///   no flags; NaN in gives NaN out (to_paper_state reports it downstream).
+///   no flags; NaN in gives NaN out (to_euler_state reports it downstream).
 ///
 /// The two fixed rotations (each a rotation by π, hence its own inverse)
 /// - World: C = [[0, 1, 0], [1, 0, 0], [0, 0, −1]] maps NED coordinates to ENU coordinates
@@ -142,7 +142,7 @@ using NedFrdStated = NedFrdState<double>;
 using NedFrdStatef = NedFrdState<float>;
 
 /// quadctl's VehicleState (ENU/FLU) from PX4-style values: position and velocity NED → ENU,
-/// attitude by ned_frd_to_enu_flu, body rate FRD → FLU. Feed the result to to_paper_state.
+/// attitude by ned_frd_to_enu_flu, body rate FRD → FLU. Feed the result to to_euler_state.
 template <class Scalar>
 VehicleState<Scalar> from_ned_frd(const Vector3<Scalar>& position_ned,
                                   const Vector3<Scalar>& velocity_ned,

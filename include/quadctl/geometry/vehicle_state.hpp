@@ -1,6 +1,6 @@
 /// @file
 /// Estimator-style vehicle state (position, velocity, attitude quaternion, body rate) and its
-/// conversions to and from the paper's state form (ZYX Euler angles with Euler-angle rates).
+/// conversions to and from the Euler state form (ZYX Euler angles with Euler-angle rates).
 ///
 /// Frame and convention block
 /// - World frame W: ENU (x east, y north, z up), the library's world frame E; gravity −g e_z.
@@ -10,9 +10,9 @@
 ///   q and −q are the same attitude. Inputs need not be normalised: every function normalises
 ///   first; a zero or non-finite quaternion is reported (ConversionStatus::valid = false).
 /// - Body rate ω^B = (p, q, r) [rad/s] about the FLU axes (Ṙ = R [ω^B]×).
-/// - Euler angles Θ = (φ, θ, ψ) [rad], ZYX: R = Rz(ψ) Ry(θ) Rx(φ) (model/rotation.hpp).
+/// - Euler angles Θ = (φ, θ, ψ) [rad], ZYX: R = Rz(ψ) Ry(θ) Rx(φ) (geometry/rotation.hpp).
 ///   Ranges returned here: φ ∈ (−π, π], θ ∈ [−π/2, π/2], ψ ∈ (−π, π].
-///   Euler-angle rates Θ̇ = T(Θ) ω^B, ω^B = W(Θ) Θ̇ (eq. (1), model/rotation.hpp).
+///   Euler-angle rates Θ̇ = T(Θ) ω^B, ω^B = W(Θ) Θ̇ (eq. (1), geometry/rotation.hpp).
 /// - Units: m, m/s, rad, rad/s. For NED/FRD (PX4) inputs see geometry/frames.hpp.
 ///
 /// Singularities and what is reported
@@ -30,9 +30,8 @@
 
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/status.hpp"
-#include "quadctl/model/paper_state.hpp"
-#include "quadctl/model/rigid_body_model.hpp"
-#include "quadctl/model/rotation.hpp"
+#include "quadctl/geometry/euler_state.hpp"
+#include "quadctl/geometry/rotation.hpp"
 
 #include <cmath>
 #include <limits>
@@ -210,10 +209,10 @@ Eigen::Quaternion<Scalar> quaternion_from_euler_zyx(const Vector3<Scalar>& euler
 /// A NaN/Inf anywhere, a zero quaternion or an overflow of T ω: valid = false, out = zero
 /// state. Use as_status() to merge the result into a controller's Status.
 template <class Scalar>
-ConversionStatus to_paper_state(const VehicleState<Scalar>& x, PaperState<Scalar>& out,
+ConversionStatus to_euler_state(const VehicleState<Scalar>& x, EulerState<Scalar>& out,
                                 typename VehicleState<Scalar>::ScalarType min_cos_pitch =
                                     default_min_cos_pitch<Scalar>()) noexcept {
-  out = PaperState<Scalar>{};
+  out = EulerState<Scalar>{};
   ConversionStatus status;
   if (!x.is_finite()) {
     status.valid = false;
@@ -248,7 +247,7 @@ ConversionStatus to_paper_state(const VehicleState<Scalar>& x, PaperState<Scalar
 /// unchanged. Any finite angles are accepted. A NaN/Inf or an overflow: valid = false and
 /// out = VehicleState{} (origin, at rest, identity attitude).
 template <class Scalar>
-ConversionStatus to_vehicle_state(const PaperState<Scalar>& x, VehicleState<Scalar>& out) noexcept {
+ConversionStatus to_vehicle_state(const EulerState<Scalar>& x, VehicleState<Scalar>& out) noexcept {
   out = VehicleState<Scalar>{};
   ConversionStatus status;
   if (!x.is_finite()) {
@@ -264,59 +263,6 @@ ConversionStatus to_vehicle_state(const PaperState<Scalar>& x, VehicleState<Scal
   out.velocity = x.velocity;
   out.attitude = quaternion_from_euler_zyx(x.euler);
   out.body_rate = body_rate;
-  return status;
-}
-
-/// Rigid-body model state → vehicle state: attitude = quaternion_from_euler_zyx(Θ),
-/// world velocity = R(Θ) V^B, ω^B unchanged. A NaN/Inf or an overflow: valid = false and
-/// out = VehicleState{}.
-template <class Scalar>
-ConversionStatus from_rigid_body_state(const RigidBodyState<Scalar>& x,
-                                       VehicleState<Scalar>& out) noexcept {
-  out = VehicleState<Scalar>{};
-  ConversionStatus status;
-  if (!x.is_finite()) {
-    status.valid = false;
-    return status;
-  }
-  const Vector3<Scalar> velocity = rotation_matrix(EulerTrig<Scalar>(x.euler)) * x.body_velocity;
-  if (!all_finite(velocity)) {
-    status.valid = false;
-    return status;
-  }
-  out.position = x.position;
-  out.velocity = velocity;
-  out.attitude = quaternion_from_euler_zyx(x.euler);
-  out.body_rate = x.body_rate;
-  return status;
-}
-
-/// Vehicle state → rigid-body model state: Θ from the attitude (gimbal lock reported as in
-/// euler_zyx_from_quaternion), V^B = Rᵀ ṗ^W with R of the normalised quaternion, ω^B
-/// unchanged. No T is involved, so there is no Euler-rate guard. A NaN/Inf, a zero
-/// quaternion or an overflow: valid = false and out = zero state.
-template <class Scalar>
-ConversionStatus to_rigid_body_state(const VehicleState<Scalar>& x,
-                                     RigidBodyState<Scalar>& out) noexcept {
-  out = RigidBodyState<Scalar>{};
-  ConversionStatus status;
-  Eigen::Quaternion<Scalar> unit;
-  if (!x.is_finite() || !unit_quaternion(x.attitude, unit)) {
-    status.valid = false;
-    return status;
-  }
-  const Matrix3<Scalar> rot = unit.toRotationMatrix();
-  Vector3<Scalar> euler;
-  status = euler_zyx_from_rotation(rot, euler);
-  const Vector3<Scalar> body_velocity = rot.transpose() * x.velocity;
-  if (!all_finite(body_velocity)) {
-    status.valid = false;
-    return status;
-  }
-  out.position = x.position;
-  out.euler = euler;
-  out.body_velocity = body_velocity;
-  out.body_rate = x.body_rate;
   return status;
 }
 

@@ -2,7 +2,7 @@
 /// Classical fixed-step fourth-order Runge-Kutta integrator.
 ///
 /// Works on any state type with `State + State` and `Scalar * State` (a fixed-size Eigen
-/// vector, PaperState, RigidBodyState, ...). No allocation for fixed-size types.
+/// vector, EulerState, RigidBodyState, ...). No allocation for fixed-size types.
 #pragma once
 
 namespace quadctl {

@@ -6,15 +6,16 @@
 /// - State: position in E, Euler angles, body-frame linear velocity V^B = (u, v, w) and
 ///   body-frame angular velocity ω^B = (p, q, r).
 /// - Kinematics, eq. (1): Ṗ = R V^B, Θ̇ = T ω^B (R corrected per docs/errata.md E1).
-/// - Dynamics, eq. (2): m V̇ + ω × (m V) = F^B with F^B = Rᵀ(−m g e_z) + u1 e_z;
+/// - Dynamics, eq. (2): m V̇ + ω × (m V) = F^B with F^B = Rᵀ(−m g e_z + F_ext) + u1 e_z;
 ///   I ω̇ + ω × (I ω) = τ^B − ω × (J Ωr e_z) (physical rotor gyroscopic torque, docs/errata.md E4),
-///   τ^B = (u2, u3, u4).
+///   τ^B = (u2, u3, u4) + τ_ext. F_ext (world) and τ_ext (body) come with the PlantInput.
 #pragma once
 
-#include "quadctl/model/paper_state.hpp"
-#include "quadctl/model/parameters.hpp"
-#include "quadctl/model/rotation.hpp"
-#include "quadctl/model/rotor_map.hpp"
+#include "quadctl/geometry/euler_state.hpp"
+#include "quadctl/geometry/rotation.hpp"
+#include "quadctl/geometry/vehicle_state.hpp"
+#include "quadctl/vehicle/parameters.hpp"
+#include "quadctl/vehicle/rotor_map.hpp"
 
 namespace quadctl {
 
@@ -43,12 +44,12 @@ struct RigidBodyState {
 using RigidBodyStated = RigidBodyState<double>;
 using RigidBodyStatef = RigidBodyState<float>;
 
-/// Rigid-body state → the paper's state form: Ṗ = R V^B, Θ̇ = T ω (eq. (1)).
+/// Rigid-body state → the Euler state form: Ṗ = R V^B, Θ̇ = T ω (eq. (1)).
 /// Requires cos θ ≠ 0 (check roll_pitch_in_domain first).
 template <class Scalar>
-PaperState<Scalar> to_paper_state(const RigidBodyState<Scalar>& x) noexcept {
+EulerState<Scalar> to_euler_state(const RigidBodyState<Scalar>& x) noexcept {
   const EulerTrig<Scalar> trig(x.euler);
-  PaperState<Scalar> out;
+  EulerState<Scalar> out;
   out.position = x.position;
   out.velocity = rotation_matrix(trig) * x.body_velocity;
   out.euler = x.euler;
@@ -56,9 +57,9 @@ PaperState<Scalar> to_paper_state(const RigidBodyState<Scalar>& x) noexcept {
   return out;
 }
 
-/// The paper's state form → rigid-body state: V^B = Rᵀ Ṗ, ω = W Θ̇.
+/// The Euler state form → rigid-body state: V^B = Rᵀ Ṗ, ω = W Θ̇.
 template <class Scalar>
-RigidBodyState<Scalar> to_rigid_body_state(const PaperState<Scalar>& x) noexcept {
+RigidBodyState<Scalar> to_rigid_body_state(const EulerState<Scalar>& x) noexcept {
   const EulerTrig<Scalar> trig(x.euler);
   RigidBodyState<Scalar> out;
   out.position = x.position;
@@ -97,19 +98,20 @@ class RigidBodyModel {
     const Vector3<Scalar> gravity_body = -params_.gravity * rot.row(2).transpose();
     dx.body_velocity = gravity_body - w.cross(v);
     dx.body_velocity.z() += in.u(0) * inv_mass_;
+    dx.body_velocity += rot.transpose() * (in.external_force * inv_mass_);  // Rᵀ F_ext / m
     Vector3<Scalar> momentum = inertia_.cwiseProduct(w);
     momentum.z() += params_.rotor_inertia * in.omega_r;  // rotors' J Ωr e_z
-    const Vector3<Scalar> torque = in.u.template tail<3>();
+    const Vector3<Scalar> torque = in.u.template tail<3>() + in.external_torque;
     dx.body_rate = (torque - w.cross(momentum)).cwiseProduct(inv_inertia_);
     return dx;
   }
 
-  /// The controllers' state form (see quadctl::to_paper_state).
-  static PaperState<Scalar> to_paper_state(const State& x) noexcept {
-    return quadctl::to_paper_state(x);
+  /// The controllers' state form (see quadctl::to_euler_state).
+  static EulerState<Scalar> to_euler_state(const State& x) noexcept {
+    return quadctl::to_euler_state(x);
   }
-  /// Builds a model state from the paper's state form.
-  static State from_paper_state(const PaperState<Scalar>& x) noexcept {
+  /// Builds a model state from the Euler state form.
+  static State from_euler_state(const EulerState<Scalar>& x) noexcept {
     return to_rigid_body_state(x);
   }
   /// Valid domain: finite, and |φ|, |θ| < π/2 (T of eq. (1) exists; Assumption 1).
@@ -127,5 +129,58 @@ class RigidBodyModel {
 
 using RigidBodyModeld = RigidBodyModel<double>;
 using RigidBodyModelf = RigidBodyModel<float>;
+
+/// Rigid-body model state → vehicle state: attitude = quaternion_from_euler_zyx(Θ),
+/// world velocity = R(Θ) V^B, ω^B unchanged. A NaN/Inf or an overflow: valid = false and
+/// out = VehicleState{}.
+template <class Scalar>
+ConversionStatus from_rigid_body_state(const RigidBodyState<Scalar>& x,
+                                       VehicleState<Scalar>& out) noexcept {
+  out = VehicleState<Scalar>{};
+  ConversionStatus status;
+  if (!x.is_finite()) {
+    status.valid = false;
+    return status;
+  }
+  const Vector3<Scalar> velocity = rotation_matrix(EulerTrig<Scalar>(x.euler)) * x.body_velocity;
+  if (!all_finite(velocity)) {
+    status.valid = false;
+    return status;
+  }
+  out.position = x.position;
+  out.velocity = velocity;
+  out.attitude = quaternion_from_euler_zyx(x.euler);
+  out.body_rate = x.body_rate;
+  return status;
+}
+
+/// Vehicle state → rigid-body model state: Θ from the attitude (gimbal lock reported as in
+/// euler_zyx_from_quaternion), V^B = Rᵀ ṗ^W with R of the normalised quaternion, ω^B
+/// unchanged. No T is involved, so there is no Euler-rate guard. A NaN/Inf, a zero
+/// quaternion or an overflow: valid = false and out = zero state.
+template <class Scalar>
+ConversionStatus to_rigid_body_state(const VehicleState<Scalar>& x,
+                                     RigidBodyState<Scalar>& out) noexcept {
+  out = RigidBodyState<Scalar>{};
+  ConversionStatus status;
+  Eigen::Quaternion<Scalar> unit;
+  if (!x.is_finite() || !unit_quaternion(x.attitude, unit)) {
+    status.valid = false;
+    return status;
+  }
+  const Matrix3<Scalar> rot = unit.toRotationMatrix();
+  Vector3<Scalar> euler;
+  status = euler_zyx_from_rotation(rot, euler);
+  const Vector3<Scalar> body_velocity = rot.transpose() * x.velocity;
+  if (!all_finite(body_velocity)) {
+    status.valid = false;
+    return status;
+  }
+  out.position = x.position;
+  out.euler = euler;
+  out.body_velocity = body_velocity;
+  out.body_rate = x.body_rate;
+  return status;
+}
 
 }  // namespace quadctl

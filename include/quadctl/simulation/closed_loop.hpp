@@ -7,15 +7,26 @@
 /// plant state and the reference at t_k; its rotor speeds are held over the period; the
 /// observer then gets the sample at t_{k+1} (state and reference at t_{k+1}, with the
 /// inputs that were held over the period). Memory does not depend on the duration.
+/// With a FaultConfig (simulation/faults.hpp, whose convention block gives the timing of each
+/// fault) the controller sees the measured state at t_k, its command reaches the rotors N
+/// periods late through first-order motor dynamics, and the wind, gust, drag and torque act at
+/// every RK4 stage. Without one (or with the default FaultConfig, which injects nothing) the
+/// results are bit for bit those of the loop above.
 #pragma once
 
-#include "quadctl/control/cascade_controller.hpp"
+#include "quadctl/control/control_output.hpp"
+#include "quadctl/control/controller_concepts.hpp"
+#include "quadctl/geometry/euler_state.hpp"
 #include "quadctl/integration/rk4.hpp"
-#include "quadctl/model/rotor_map.hpp"
+#include "quadctl/model/plant_concept.hpp"
+#include "quadctl/simulation/faults.hpp"
+#include "quadctl/trajectory/trajectory_concept.hpp"
 #include "quadctl/trajectory/trajectory_sample.hpp"
+#include "quadctl/vehicle/rotor_map.hpp"
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace quadctl {
 
@@ -60,6 +71,7 @@ enum class SimulationStatus {
   /// The controller's control_period() differs from SimulationConfig::control_period; nothing
   /// ran (a filter discretised for one period must not be stepped at another).
   kControlPeriodMismatch,
+  kInvalidFaults,  ///< validate(FaultConfig) failed; nothing ran
 };
 
 constexpr const char* to_string(SimulationStatus s) noexcept {
@@ -76,6 +88,8 @@ constexpr const char* to_string(SimulationStatus s) noexcept {
       return "stopped by the observer";
     case SimulationStatus::kControlPeriodMismatch:
       return "the controller's control period differs from the simulation's";
+    case SimulationStatus::kInvalidFaults:
+      return "invalid fault configuration";
   }
   return "unknown";
 }
@@ -86,9 +100,20 @@ struct SimulationSample {
   std::int64_t period = 0;                    ///< k + 1 (1-based count of completed periods)
   Scalar time = Scalar(0);                    ///< t_{k+1} [s]
   const PlantState* plant_state = nullptr;    ///< plant state at t_{k+1}
-  const PaperState<Scalar>* state = nullptr;  ///< the same in the paper's form
+  const EulerState<Scalar>* state = nullptr;  ///< the same in the Euler state form
   const TrajectorySample<Scalar>* reference = nullptr;  ///< reference at t_{k+1}
-  const ControlOutput<Scalar>* control = nullptr;       ///< the step at t_k (held over the period)
+  /// The controller's step at t_k (its rotor speeds are held over the period without latency;
+  /// see rotor_command).
+  const ControlOutput<Scalar>* control = nullptr;
+  /// The state the controller saw at t_k (with sensor noise and bias; the true state at t_k
+  /// without them).
+  const EulerState<Scalar>* measured_state = nullptr;
+  /// Rotor speeds commanded to the motors over the period [rad/s]: the controller's command of
+  /// N periods before (latency N; `control->rotor_speed` when N = 0).
+  const Vector4<Scalar>* rotor_command = nullptr;
+  /// Rotor speeds actually applied at t_{k+1} [rad/s] (after the motor dynamics; equal to
+  /// *rotor_command with ideal motors).
+  const Vector4<Scalar>* rotor_speed = nullptr;
 };
 
 /// Outcome of a run.
@@ -107,20 +132,38 @@ struct NullObserver {
   }
 };
 
-/// Runs the loop. `Plant` has State, derivative(State, PlantInput), to_paper_state, in_domain.
-/// `Controller` has step(PaperState, TrajectorySample, ControlOutput&) → Status and
-/// control_period(), which must equal config.control_period (the one cycle time).
-/// `Trajectory` has sample(t). `Observer` is callable with a SimulationSample and returns
-/// bool (false stops the run). The state passed in is updated to the last valid state.
+/// Runs the loop with faults injected (simulation/faults.hpp). `Plant`, `Controller` and
+/// `Trajectory` fulfil their contracts (is_plant, is_controller, is_trajectory; checked at
+/// compile time); the controller's control_period() must equal config.control_period (the one
+/// cycle time). `Observer` is callable with a SimulationSample and returns bool (false stops the
+/// run). The state passed in is updated to the last valid state. An invalid `config` gives
+/// kInvalidConfig, an invalid `faults` kInvalidFaults (nothing runs in either case).
+/// Per period k: the controller sees SensorCorruption::apply(true state at t_k); its rotor
+/// speeds pass the delay line of faults.latency_periods; the motors follow the delayed command
+/// (MotorLag); every RK4 stage at time τ gets the rotor map of the speeds Ω(τ) with the plant's
+/// parameters, the wind and gust force at τ plus the drag of the stage state, and the body
+/// torque.
 template <class Scalar, class Plant, class Controller, class Trajectory, class Observer>
 SimulationResult<Scalar> simulate(const Plant& plant, Controller& controller,
                                   const Trajectory& trajectory, typename Plant::State& state,
                                   const SimulationConfig<Scalar>& config,
-                                  Observer&& observer) noexcept {
+                                  const FaultConfig<Scalar>& faults, Observer&& observer) noexcept {
+  static_assert(is_plant<Plant, Scalar>::value,
+                "Plant does not fulfil the Plant contract (model/plant_concept.hpp)");
+  static_assert(
+      is_controller<Controller, Scalar>::value,
+      "Controller does not fulfil the Controller contract (control/controller_concepts.hpp)");
+  static_assert(
+      is_trajectory<Trajectory, Scalar>::value,
+      "Trajectory does not fulfil the Trajectory contract (trajectory/trajectory_concept.hpp)");
   using State = typename Plant::State;
   SimulationResult<Scalar> result;
   if (!validate(config).ok) {
     result.status = SimulationStatus::kInvalidConfig;
+    return result;
+  }
+  if (!validate(faults).ok) {
+    result.status = SimulationStatus::kInvalidFaults;
     return result;
   }
   if (!(controller.control_period() == config.control_period)) {
@@ -129,15 +172,38 @@ SimulationResult<Scalar> simulate(const Plant& plant, Controller& controller,
   }
   const std::int64_t n = config.periods();
   const Scalar dt = config.control_period;
+  const QuadrotorParameters<Scalar>& params = plant.parameters();
+  const ExternalDisturbance<Scalar>& disturbance = faults.disturbance;
+  const Vector3<Scalar>& drag = faults.linear_drag;
+  SensorCorruption<Scalar> sensors(faults.sensor);
+  CommandDelay<Scalar> delay(faults.latency_periods);
+  MotorLag<Scalar> motors(faults.motors);
+  const bool lag = motors.enabled();
+  const bool gust = !disturbance.gust_peak_force.isZero(Scalar(0));
+  const bool dragged = !drag.isZero(Scalar(0));
+  // Only these make the plant's input vary within a period; otherwise it is formed once.
+  const bool per_stage = lag || gust || dragged;
   ControlOutput<Scalar> control;
   for (std::int64_t k = 0; k < n; ++k) {
     const Scalar t = static_cast<Scalar>(k) * dt;
-    const PaperState<Scalar> paper_state = Plant::to_paper_state(state);
+    const EulerState<Scalar> euler_state = Plant::to_euler_state(state);
+    const EulerState<Scalar> measured = sensors.apply(euler_state);
     const TrajectorySample<Scalar> ref = trajectory.sample(t);
-    controller.step(paper_state, ref, control);
-    const PlantInput<Scalar> input = rotor_speeds_to_input(plant.parameters(), control.rotor_speed);
-    const auto f = [&plant, &input](Scalar /*tau*/, const State& s) noexcept {
-      return plant.derivative(s, input);
+    controller.step(measured, ref, control);
+    const Vector4<Scalar> command = delay.push(control.rotor_speed);
+    motors.begin_period(command);
+    PlantInput<Scalar> input = rotor_speeds_to_input(params, command);
+    input.external_force = disturbance.wind_force;
+    input.external_torque = disturbance.body_torque;
+    const auto f = [&](Scalar tau, const State& s) noexcept {
+      if (!per_stage) return plant.derivative(s, input);
+      PlantInput<Scalar> in = lag ? rotor_speeds_to_input(params, motors.speed_at(tau - t)) : input;
+      in.external_force = disturbance_force(disturbance, tau);
+      if (dragged) {
+        in.external_force += linear_drag_force(drag, Plant::to_euler_state(s).velocity);
+      }
+      in.external_torque = disturbance.body_torque;
+      return plant.derivative(s, in);
     };
     const State next = rk4_integrate(f, t, state, dt, config.substeps);
     if (!next.is_finite()) {
@@ -149,18 +215,33 @@ SimulationResult<Scalar> simulate(const Plant& plant, Controller& controller,
       return result;
     }
     state = next;
+    if (lag) motors.end_period(dt);
+    const Vector4<Scalar> applied = lag ? motors.speed() : command;
     result.periods_run = k + 1;
     result.end_time = static_cast<Scalar>(k + 1) * dt;
-    const PaperState<Scalar> paper_next = Plant::to_paper_state(state);
+    const EulerState<Scalar> euler_next = Plant::to_euler_state(state);
     const TrajectorySample<Scalar> ref_next = trajectory.sample(result.end_time);
     const SimulationSample<Scalar, State> sample{k + 1,       result.end_time, &state,
-                                                 &paper_next, &ref_next,       &control};
+                                                 &euler_next, &ref_next,       &control,
+                                                 &measured,   &command,        &applied};
     if (!observer(sample)) {
       result.status = SimulationStatus::kStoppedByObserver;
       return result;
     }
   }
   return result;
+}
+
+/// Runs the loop without faults: the same as simulate() with the default FaultConfig, whose
+/// results are bit for bit those of the plain loop (controller on the true state, rotor speeds
+/// held over the period, no external force). See the overload above for the contract.
+template <class Scalar, class Plant, class Controller, class Trajectory, class Observer>
+SimulationResult<Scalar> simulate(const Plant& plant, Controller& controller,
+                                  const Trajectory& trajectory, typename Plant::State& state,
+                                  const SimulationConfig<Scalar>& config,
+                                  Observer&& observer) noexcept {
+  return simulate(plant, controller, trajectory, state, config, FaultConfig<Scalar>{},
+                  std::forward<Observer>(observer));
 }
 
 }  // namespace quadctl

@@ -24,7 +24,8 @@ struct TrackingSummary {
   Scalar max_tilt_deg = Scalar(0);      ///< max of max(|φ|, |θ|)
   Scalar max_thrust_N = Scalar(0);      ///< max of u1
   Scalar min_thrust_N = Scalar(0);      ///< min of u1
-  std::int64_t saturated_steps = 0;     ///< periods in which any guard acted
+  std::int64_t guarded_steps = 0;  ///< periods whose step had a guard act (Status::guard_acted())
+  std::int64_t error_steps = 0;    ///< periods whose step reported an error (Status::is_error())
   std::int64_t samples = 0;
 };
 
@@ -55,9 +56,10 @@ class TrackingMetrics {
     const Scalar tilt = std::max(std::abs(s.state->euler.x()), std::abs(s.state->euler.y()));
     max_ref_tilt_ = std::max(max_ref_tilt_, ref_tilt);
     max_tilt_ = std::max(max_tilt_, tilt);
-    max_thrust_ = std::max(max_thrust_, c.input(0));
-    min_thrust_ = std::min(min_thrust_, c.input(0));
-    if (c.status.guard_acted() || c.status.is_error()) ++summary_.saturated_steps;
+    max_thrust_ = std::max(max_thrust_, c.achieved_input(0));
+    min_thrust_ = std::min(min_thrust_, c.achieved_input(0));
+    if (c.status.guard_acted()) ++summary_.guarded_steps;
+    if (c.status.is_error()) ++summary_.error_steps;
   }
 
   TrackingSummary<Scalar> summary() const noexcept {

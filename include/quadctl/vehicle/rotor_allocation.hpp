@@ -1,6 +1,6 @@
 /// @file
 /// Control allocation for a general N-rotor layout: (u1, u2, u3, u4) → rotor speeds within
-/// their limits, with the saturation priorities of model/rotor_map.hpp.
+/// their limits, with the saturation priorities of vehicle/rotor_map.hpp.
 ///
 /// Frame and convention block
 /// - Body frame FLU, rotor geometry, spins and E as in vehicle/rotor_layout.hpp:
@@ -11,7 +11,7 @@
 ///   rotors can give form the zonotope E B: centre c = E (lo + hi)/2, one generator
 ///   g_i = E_i (hi_i − lo_i)/2 per rotor (lo, hi: the squared speed limits).
 ///
-/// Priorities (the contract of input_to_rotor_speeds in model/rotor_map.hpp, for any N):
+/// Priorities (the contract of input_to_rotor_speeds in vehicle/rotor_map.hpp, for any N):
 /// 1. Roll/pitch torque (u2, u3) is kept whenever some thrust and yaw torque make it
 ///    realisable, i.e. when it lies in the projection of E B onto (u2, u3); beyond that it is
 ///    scaled towards zero, direction kept exactly, to the boundary of that projection
@@ -46,7 +46,7 @@
 /// degenerate custom layout the wrench can be off by O(√eps) of an axis' range (the final
 /// clamps still keep every speed within its limits, and `achieved` is always E Ω²).
 ///
-/// For plus_layout the result is input_to_rotor_speeds of model/rotor_map.hpp to rounding,
+/// For plus_layout the result is input_to_rotor_speeds of vehicle/rotor_map.hpp to rounding,
 /// with the same flags, except within the tolerance band: a request outside the realisable
 /// set by less than the tolerance (e.g. E Ω² of speeds exactly at a limit, rounded) is not
 /// flagged here, where the rotor map flags any clamp.
@@ -59,8 +59,8 @@
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/status.hpp"
 #include "quadctl/core/validation.hpp"
-#include "quadctl/model/rotor_map.hpp"
 #include "quadctl/vehicle/rotor_layout.hpp"
+#include "quadctl/vehicle/rotor_map.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>

@@ -11,7 +11,7 @@
 /// - spin_i = +1: the rotor turns about body +z (counter-clockwise seen from above);
 ///   −1: about −z (clockwise). Its drag pushes the body the other way: the yaw reaction
 ///   torque is −spin_i d_i Ω_i² about +z, d_i its drag factor [N m s²].
-///   Check against model/rotor_map.hpp: there rotors 1 and 3 turn about −z (spin −1), so they
+///   Check against vehicle/rotor_map.hpp: there rotors 1 and 3 turn about −z (spin −1), so they
 ///   give +d Ω², rotors 2 and 4 −d Ω², i.e. u4 = d (Ω1² − Ω2² + Ω3² − Ω4²).
 /// - Inputs (u1, u2, u3, u4) = (collective thrust along +z [N], torques about body +x, +y,
 ///   +z [N m]) = E · (Ω1², …, ΩN²), with column i of E equal to
@@ -19,7 +19,7 @@
 /// - Ωr = Σ spin_i Ω_i, the signed sum of the rotor speeds about body +z [rad/s]; the rotors'
 ///   angular momentum is J Ωr e_z (J: rotor inertia, equal rotors).
 /// - Presets (all from QuadrotorParameters: arm length l, b, d, the speed limits):
-///   plus_layout: the library's "+" (docs/conventions.md C5), exactly model/rotor_map.hpp;
+///   plus_layout: the library's "+" (docs/conventions.md C5), exactly vehicle/rotor_map.hpp;
 ///   x_layout: quadrotor X in PX4's numbering; hexarotor_layout: hexarotor X in PX4's
 ///   numbering. PX4 documents its airframes in FRD (y right, z down) with the spin seen from
 ///   above; here they are converted to FLU (y_FLU = −y_FRD), the spin sense unchanged.
@@ -27,8 +27,8 @@
 
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/validation.hpp"
-#include "quadctl/model/parameters.hpp"
-#include "quadctl/model/rotor_map.hpp"
+#include "quadctl/vehicle/parameters.hpp"
+#include "quadctl/vehicle/rotor_map.hpp"
 
 #include <array>
 #include <cmath>
@@ -160,7 +160,7 @@ PlantInput<Scalar> rotor_speeds_to_input(const RotorLayout<Scalar, N>& layout,
 }
 
 /// Ωr = Σ spin_i Ω_i: the signed sum of the rotor speeds about body +z [rad/s], for measured
-/// or commanded speeds. For plus_layout it is −Ω1 + Ω2 − Ω3 + Ω4, as in model/rotor_map.hpp.
+/// or commanded speeds. For plus_layout it is −Ω1 + Ω2 − Ω3 + Ω4, as in vehicle/rotor_map.hpp.
 template <class Scalar, int N>
 Scalar residual_rotor_speed(const RotorLayout<Scalar, N>& layout,
                             const RotorVector<Scalar, N>& speed) noexcept {
@@ -185,7 +185,7 @@ RotorGeometry<Scalar> make_rotor(const QuadrotorParameters<Scalar>& p, Scalar x,
 
 }  // namespace detail
 
-/// The library's "+" layout (docs/conventions.md C5, model/rotor_map.hpp), seen from above
+/// The library's "+" layout (docs/conventions.md C5, vehicle/rotor_map.hpp), seen from above
 /// (+x up the page, +y to the left):
 ///
 ///              +x (forward)
@@ -202,7 +202,7 @@ RotorGeometry<Scalar> make_rotor(const QuadrotorParameters<Scalar>& p, Scalar x,
 /// | 3 | (0, −l)  | −1 |
 /// | 4 | (+l, 0)  | +1 |
 ///
-/// Its E Ω² is rotor_speeds_to_input(params, Ω) of model/rotor_map.hpp (to rounding: the
+/// Its E Ω² is rotor_speeds_to_input(params, Ω) of vehicle/rotor_map.hpp (to rounding: the
 /// same products, summed in another order), its Ωr the same −Ω1 + Ω2 − Ω3 + Ω4.
 template <class Scalar>
 RotorLayout<Scalar, 4> plus_layout(const QuadrotorParameters<Scalar>& p) noexcept {

@@ -10,7 +10,7 @@ int main() {
   quadctl::SmallAnglePdControllerf controller(params, quadctl::ControllerConfigf{});
   const quadctl::PaperModelf plant(params);
   const auto circle = quadctl::AscendingCirclef::from_degrees(720.0f, 20.0f, 1.0f, 0.1f, 0.0f);
-  quadctl::PaperStatef state;
+  quadctl::EulerStatef state;
   state.position = quadctl::Vector3<float>(0.0f, 1.0f, 0.0f);
   quadctl::SimulationConfig<float> config;
   config.duration = 2.0f;

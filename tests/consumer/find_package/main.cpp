@@ -12,13 +12,13 @@ int main() {
     return 1;
   }
   const auto circle = quadctl::AscendingCircled::from_degrees(720.0, 20.0, 1.0, 0.1, 0.0);
-  quadctl::PaperStated state;
+  quadctl::EulerStated state;
   state.position =
       quadctl::Vector3<double>(0.0, 1.0, 0.0);  // start: docs/scenarios-and-metrics.md S2
   quadctl::ControlOutput<double> out;
   const quadctl::Status status = controller.step(state, circle.sample(0.0), out);
   if (status.is_error() || !quadctl::all_finite(out.rotor_speed) ||
-      !quadctl::all_finite(out.input)) {
+      !quadctl::all_finite(out.achieved_input)) {
     std::fprintf(stderr, "controller step failed: status bits 0x%x\n", status.bits());
     return 1;
   }
@@ -30,8 +30,9 @@ int main() {
     }
   }
   const double weight = params.mass * params.gravity;
-  if (!(out.input(0) > 0.5 * weight && out.input(0) < 2.0 * weight)) {
-    std::fprintf(stderr, "thrust %g N is not near the weight %g N\n", out.input(0), weight);
+  if (!(out.achieved_input(0) > 0.5 * weight && out.achieved_input(0) < 2.0 * weight)) {
+    std::fprintf(stderr, "thrust %g N is not near the weight %g N\n", out.achieved_input(0),
+                 weight);
     return 1;
   }
   const quadctl::RigidBodyModeld plant(params);
@@ -40,13 +41,13 @@ int main() {
     return plant.derivative(s, input);
   };
   const quadctl::RigidBodyStated next =
-      quadctl::rk4_integrate(f, 0.0, plant.from_paper_state(state), 0.01, 1);
+      quadctl::rk4_integrate(f, 0.0, plant.from_euler_state(state), 0.01, 1);
   if (!plant.in_domain(next)) {
     std::fprintf(stderr, "plant left its domain after one period\n");
     return 1;
   }
   std::printf("quadctl consumer OK: u1 = %.4f N, rotor speeds %.1f %.1f %.1f %.1f rad/s\n",
-              out.input(0), out.rotor_speed(0), out.rotor_speed(1), out.rotor_speed(2),
+              out.achieved_input(0), out.rotor_speed(0), out.rotor_speed(1), out.rotor_speed(2),
               out.rotor_speed(3));
   return 0;
 }

@@ -1,16 +1,20 @@
 /// @file
 /// Attitude backstepping, eqs. (26)–(34): desired Euler-angle accelerations, then body
-/// torques by one of two exact mappings.
+/// torques by one of two exact mappings; and the cascade's attitude law built from them
+/// (EulerBacksteppingAttitude).
 ///
 /// Frame and convention block: ZYX Euler angles (φ, θ, ψ); body rates ω in B; torques
 /// (u2, u3, u4) about body x, y, z [N m]. The yaw error is wrapped to (−π, π] so that
 /// any yaw reference works.
 #pragma once
 
+#include "quadctl/control/attitude/attitude_command.hpp"
 #include "quadctl/control/backstepping_step.hpp"
 #include "quadctl/control/controller_config.hpp"
-#include "quadctl/model/paper_model.hpp"
-#include "quadctl/model/rotation.hpp"
+#include "quadctl/geometry/euler_state.hpp"
+#include "quadctl/geometry/rotation.hpp"
+#include "quadctl/model/euler_drift.hpp"
+#include "quadctl/vehicle/parameters.hpp"
 
 namespace quadctl {
 
@@ -69,5 +73,50 @@ Vector3<Scalar> torques_for_rigid_body(const QuadrotorParameters<Scalar>& p,
   momentum.z() += p.rotor_inertia * omega_r;
   return Vector3<Scalar>(inertia.cwiseProduct(omega_dot) + omega.cross(momentum));
 }
+
+/// The attitude law of the paper, eqs. (26)–(34), as a policy of CascadeController: Euler
+/// backstepping per axis (gains k7..k12), then the torque mapping of the configuration
+/// (TorqueMapping: eq. (3)'s, or the rigid body's exact one).
+struct EulerBacksteppingAttitude {
+  static constexpr const char* kName = "euler-backstepping";
+
+  /// Per-configuration constants (no division in the per-step path).
+  template <class Scalar>
+  struct Constants {
+    detail::PaperModelCoefficients<Scalar> model;
+    Vector3<Scalar> inertia;  ///< (I_xx, I_yy, I_zz) [kg m²]
+    Constants(const QuadrotorParameters<Scalar>& p, const ControllerConfig<Scalar>& /*c*/) noexcept
+        : model(p), inertia(p.inertia_xx, p.inertia_yy, p.inertia_zz) {}
+  };
+
+  /// Torque for the state x (trig its sines and cosines) to track `ref`; `yaw` is the yaw loop's
+  /// step (yaw_backstepping), which the cascade computes first; Ωr [rad/s] enters the gyroscopic
+  /// terms.
+  /// @note See Eqs. (26)–(34).
+  template <class Scalar>
+  static AttitudeCommand<Scalar> torque(const ControllerConfig<Scalar>& c,
+                                        const Constants<Scalar>& k,
+                                        const QuadrotorParameters<Scalar>& p,
+                                        const EulerState<Scalar>& x, const EulerTrig<Scalar>& trig,
+                                        const AttitudeReference<Scalar>& ref,
+                                        const BacksteppingTerms<Scalar>& yaw,
+                                        Scalar omega_r) noexcept {
+    const AttitudeTerms<Scalar> att = attitude_backstepping(
+        c.gains, x.euler, x.euler_rate, Vector2<Scalar>(ref.euler.template head<2>()),
+        Vector2<Scalar>(ref.euler_rate.template head<2>()),
+        Vector2<Scalar>(ref.euler_accel.template head<2>()), yaw);
+    AttitudeCommand<Scalar> out;
+    if (c.torque_mapping == TorqueMapping::kRigidBody) {
+      out.torque = torques_for_rigid_body(p, trig, x.euler_rate, omega_r, att.euler_accel);
+    } else {
+      // u_i = I_ii (Θ̈_des,i − f_i): eqs. (30)–(32), exact for the paper's model, eq. (3).
+      const Vector3<Scalar> f_drift = detail::paper_model_drift(k.model, x.euler_rate, omega_r);
+      out.torque = k.inertia.cwiseProduct(att.euler_accel - f_drift);
+    }
+    out.attitude_error = att.outer_error;
+    out.rate_error = att.inner_error;
+    return out;
+  }
+};
 
 }  // namespace quadctl

@@ -16,8 +16,8 @@
 
 #include "quadctl/core/math.hpp"
 #include "quadctl/core/status.hpp"
-#include "quadctl/model/parameters.hpp"
-#include "quadctl/model/plant_input.hpp"
+#include "quadctl/vehicle/parameters.hpp"
+#include "quadctl/vehicle/plant_input.hpp"
 
 #include <algorithm>
 #include <limits>

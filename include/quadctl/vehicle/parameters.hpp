@@ -7,7 +7,7 @@
 /// - Rotor layout ("+" configuration, derived from the paper's input equations):
 ///   rotor 1 at +y, rotor 2 at -x, rotor 3 at -y, rotor 4 at +x, each at distance l.
 ///   Rotors 1 and 3 spin clockwise seen from above (about -z), rotors 2 and 4
-///   counter-clockwise (about +z); see model/rotor_map.hpp.
+///   counter-clockwise (about +z); see vehicle/rotor_map.hpp.
 #pragma once
 
 #include "quadctl/core/math.hpp"

@@ -1,0 +1,42 @@
+# Checks docs/architecture.md A1: a header under include/quadctl/<layer>/ includes quadctl headers
+# only from its own layer and the layers above it; paper/ may include any layer and no layer
+# includes paper/.
+#
+#   cmake -DINCLUDE_DIR=<repo>/include -P check_layers.cmake
+cmake_minimum_required(VERSION 3.25)
+if(NOT DEFINED INCLUDE_DIR)
+  message(FATAL_ERROR "check_layers.cmake: -DINCLUDE_DIR=... is required")
+endif()
+
+set(layers core geometry vehicle model integration trajectory control simulation paper)
+file(GLOB_RECURSE headers RELATIVE "${INCLUDE_DIR}/quadctl" "${INCLUDE_DIR}/quadctl/*.hpp")
+set(violations "")
+set(checked 0)
+foreach(header IN LISTS headers)
+  if(NOT header MATCHES "/")
+    continue()  # the umbrella quadctl.hpp includes everything
+  endif()
+  string(REGEX REPLACE "/.*" "" layer "${header}")
+  list(FIND layers "${layer}" own)
+  if(own EQUAL -1)
+    string(APPEND violations "  ${header}: folder '${layer}' is not a layer of docs/architecture.md A1\n")
+    continue()
+  endif()
+  file(STRINGS "${INCLUDE_DIR}/quadctl/${header}" lines REGEX "^#include \"quadctl/")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^#include \"quadctl/([^/\"]+)/.*" "\\1" target "${line}")
+    list(FIND layers "${target}" other)
+    math(EXPR checked "${checked} + 1")
+    if(other EQUAL -1 OR other GREATER own)
+      string(APPEND violations "  ${header} (${layer}) includes ${target}/: ${line}\n")
+    endif()
+  endforeach()
+endforeach()
+list(LENGTH headers count)
+if(count LESS 30 OR checked LESS 50)
+  message(FATAL_ERROR "check_layers.cmake: only ${count} headers / ${checked} includes found under ${INCLUDE_DIR}")
+endif()
+if(violations)
+  message(FATAL_ERROR "Layer violations (docs/architecture.md A1):\n${violations}")
+endif()
+message(STATUS "${count} headers, ${checked} quadctl includes: every one points to its own layer or above")
