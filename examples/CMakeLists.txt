@@ -54,7 +54,7 @@ set(QUADCTL_EMBEDDED_TEXT_BUDGET 16384 CACHE STRING
     "Largest controller code size [bytes] the Cortex-M4F check accepts")
 set(quadctl_embedded_dir "${PROJECT_BINARY_DIR}/embedded/cortex_m4")
 set(quadctl_demo_fragments
-    "${QUADCTL_DEMO_DIR}/readme-demo-table.md|${QUADCTL_DEMO_DIR}/readme-demo-claims.md|${QUADCTL_DEMO_DIR}/readme-demo-studies.md"
+    "${QUADCTL_DEMO_DIR}/readme-demo-table.md|${QUADCTL_DEMO_DIR}/readme-demo-claims.md|${QUADCTL_DEMO_DIR}/readme-demo-studies.md|${QUADCTL_DEMO_DIR}/readme-demo-robustness.md"
 )
 add_custom_target(
   update_readme_figures_demo

@@ -6,6 +6,8 @@
 //                 [--model paper|rigid-body]
 //                 [--derivatives analytic|flatness|command-filter|none]
 //                 [--torque-map paper|rigid-body] [--csv FILE] [--summary FILE] [--compare]
+//                 [--mass-error F] [--inertia-error F] [--wind FX,FY,FZ] [--noise S]
+//                 [--rotor-lag TAU] [--latency N] [--seed N] [--initial-tilt DEG]
 //
 // Inputs are bounded to what can be flown (kUsage states the bounds): |D| <= 1e6 degrees,
 // 0 < T <= 1e6 s, 0 <= R <= 1e4 m, |VZ| <= 100 m/s, |W| <= 100 rad/s, and the circle's
@@ -26,8 +28,10 @@
 #include "common/atomic_file.hpp"
 #include "common/scenario_runner.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -57,6 +61,11 @@ constexpr double kMaxAngularRate = 100;  // |w| [rad/s]
 constexpr double kMaxSpeed = 1e3;        // |w|*r [m/s]
 constexpr double kMaxCentripetal = 1e4;  // w^2*r [m/s^2]
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kMinRelativeError = -0.9;  // --mass-error, --inertia-error
+constexpr double kMaxRelativeError = 9.0;
+constexpr double kMaxAbsWind = 100.0;  // per component [N]
+constexpr double kMaxNoiseScale = 100.0;
+constexpr double kMaxRotorLag = 1.0;  // [s]
 
 const char* const kUsage =
     "usage: circle_tracking [--controller st-backstepping|saa-pd|geometric|st-so3]\n"
@@ -66,6 +75,9 @@ const char* const kUsage =
     "                       [--derivatives analytic|flatness|command-filter|none]\n"
     "                       [--torque-map paper|rigid-body] [--csv FILE] [--summary FILE]\n"
     "                       [--compare]\n"
+    "                       [--mass-error F] [--inertia-error F] [--wind FX,FY,FZ]\n"
+    "                       [--noise S] [--rotor-lag TAU] [--latency N] [--seed N]\n"
+    "                       [--initial-tilt DEG]\n"
     "Defaults: st-backstepping, 2160 degrees in 20 s, radius 1 m, climb 0.1 m/s, yaw rate 0,\n"
     "dt 0.01 s, 1 RK4 sub-step, paper model, analytic derivatives, torque map = model.\n"
     "--compare runs st-backstepping and saa-pd (and geometric or st-so3 third when it is the\n"
@@ -74,6 +86,13 @@ const char* const kUsage =
     "st-so3 is the state transformation's position law with the geometric SO(3) attitude\n"
     "law (rigid-body moment: --torque-map does not apply to it). --derivatives flatness takes\n"
     "the commanded acceleration's derivatives from the reference alone (no model prediction).\n"
+    "Faults (the plant is not the controller's model; default none): --mass-error F and\n"
+    "--inertia-error F make the plant's mass and inertia (1 + F) times the nominal ones\n"
+    "(F in [-0.9, 9]); --wind FX,FY,FZ a constant world force [N] (each in [-100, 100]);\n"
+    "--noise S sensor noise sigma = S x (1 cm, 2 cm/s, 0.5 deg, 0.05 rad/s) (S in [0, 100])\n"
+    "seeded by --seed N (0 .. 2^64-1, default 0); --rotor-lag TAU first-order rotors [s] (in\n"
+    "[0, 1]); --latency N control periods from controller to rotors (0 .. 32);\n"
+    "--initial-tilt DEG start at rest with that roll (in (-90, 90)).\n"
     "Bounds: |D| <= 1e6 degrees, 0 < T <= 1e6 s, 0 <= R <= 1e4 m, |VZ| <= 100 m/s,\n"
     "|W| <= 100 rad/s, 0 < DT <= T with at most 1e8 periods, 1 <= N <= 100000; the circle's\n"
     "angular rate w = D*pi/180/T at most 100 rad/s, its speed |w|*R at most 1e3 m/s and its\n"
@@ -118,6 +137,34 @@ int parse_int(const std::string& flag, const char* text) {
   return static_cast<int>(v);
 }
 
+/// "FX,FY,FZ": three numbers separated by commas.
+std::array<double, 3> parse_vector3(const std::string& flag, const std::string& text) {
+  std::array<double, 3> v{{0.0, 0.0, 0.0}};
+  std::size_t begin = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = text.find(',', begin);
+    if ((i < 2) != (end != std::string::npos)) {
+      throw UsageError{flag + ": '" + text + "' is not three numbers FX,FY,FZ"};
+    }
+    const std::string part = text.substr(begin, i < 2 ? end - begin : std::string::npos);
+    v[static_cast<std::size_t>(i)] = parse_number(flag, part.c_str());
+    begin = end + 1;
+  }
+  return v;
+}
+
+/// A seed: a decimal integer from 0 to 2^64 - 1.
+std::uint64_t parse_seed(const std::string& flag, const char* text) {
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text, &end, 10);
+  if (end == text || *end != '\0' || errno == ERANGE || text[0] == '-' || text[0] == '+' ||
+      text[0] == ' ') {
+    throw UsageError{flag + ": '" + text + "' is not an integer from 0 to 18446744073709551615"};
+  }
+  return static_cast<std::uint64_t>(v);
+}
+
 std::string format_g(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
@@ -159,7 +206,9 @@ Options parse(int argc, char** argv) {
                        flag == "--radius" || flag == "--climb-rate" || flag == "--yaw-rate" ||
                        flag == "--dt" || flag == "--substeps" || flag == "--model" ||
                        flag == "--derivatives" || flag == "--torque-map" || flag == "--csv" ||
-                       flag == "--summary";
+                       flag == "--summary" || flag == "--mass-error" || flag == "--inertia-error" ||
+                       flag == "--wind" || flag == "--noise" || flag == "--rotor-lag" ||
+                       flag == "--latency" || flag == "--seed" || flag == "--initial-tilt";
     if (!known) throw UsageError{flag + ": unknown flag (see --help)"};
     if (i + 1 >= argc) throw UsageError{flag + ": missing value"};
     const char* value = argv[++i];
@@ -205,6 +254,20 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--csv" || flag == "--summary") {
       if (v.empty() || v[0] == '-') throw UsageError{flag + ": missing file name"};
       (flag == "--csv" ? o.csv_path : o.summary_path) = v;
+    } else if (flag == "--wind") {
+      o.run.faults.wind = parse_vector3(flag, v);
+      for (const double f : o.run.faults.wind) {
+        if (std::fabs(f) > kMaxAbsWind)
+          throw UsageError{flag + ": each component must lie in [-100, 100] N"};
+      }
+    } else if (flag == "--latency") {
+      const int n = parse_int(flag, value);
+      if (n < 0 || n > quadctl::kMaxLatencyPeriods)
+        throw UsageError{flag + ": must be an integer from 0 to " +
+                         std::to_string(quadctl::kMaxLatencyPeriods) + " control periods"};
+      o.run.faults.latency = n;
+    } else if (flag == "--seed") {
+      o.run.faults.seed = parse_seed(flag, value);
     } else if (flag == "--substeps") {
       const int n = parse_int(flag, value);
       if (n < 1 || n > 100000) throw UsageError{flag + ": must be an integer from 1 to 100000"};
@@ -235,6 +298,20 @@ Options parse(int argc, char** argv) {
       } else if (flag == "--dt") {
         if (!(x > 0.0)) throw UsageError{flag + ": must be positive"};
         o.scenario.dt = x;
+      } else if (flag == "--mass-error" || flag == "--inertia-error") {
+        if (!(x >= kMinRelativeError && x <= kMaxRelativeError))
+          throw UsageError{
+              flag + ": must lie in [-0.9, 9] (the plant's value is (1 + F) times the nominal)"};
+        (flag == "--mass-error" ? o.run.faults.mass_error : o.run.faults.inertia_error) = x;
+      } else if (flag == "--noise") {
+        if (!(x >= 0.0 && x <= kMaxNoiseScale)) throw UsageError{flag + ": must lie in [0, 100]"};
+        o.run.faults.noise = x;
+      } else if (flag == "--rotor-lag") {
+        if (!(x >= 0.0 && x <= kMaxRotorLag)) throw UsageError{flag + ": must lie in [0, 1] s"};
+        o.run.faults.rotor_lag = x;
+      } else if (flag == "--initial-tilt") {
+        if (!(std::fabs(x) < 90.0)) throw UsageError{flag + ": must lie in (-90, 90) degrees"};
+        o.run.faults.initial_roll_deg = x;
       }
     }
   }

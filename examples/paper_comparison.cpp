@@ -19,6 +19,7 @@
 // objects that the runs were given.
 
 #include "common/atomic_file.hpp"
+#include "common/robustness_study.hpp"
 #include "common/scenario_runner.hpp"
 
 #include <cmath>
@@ -164,6 +165,8 @@ std::string label(const NamedRun& r) {
     s += std::string(", ") + quadctl_examples::to_string(r.options.derivatives);
   if (r.study == "rigid-body")
     s += std::string(", torque map ") + quadctl_examples::to_string(r.options.torque_mapping);
+  if (r.study == "policies")
+    s += std::string(", ") + quadctl_examples::to_string(r.options.derivatives) + " derivatives";
   return s;
 }
 
@@ -411,8 +414,29 @@ std::string demo_studies(const std::vector<NamedRun>& runs) {
             (m == ModelKind::kPaper ? " model" : " plant"),
         r);
   }
+  row("rigid-body plant, state transformation + geometric SO(3) attitude law (st-so3)",
+      find(runs, [](const NamedRun& x) {
+        return x.study == "policies" &&
+               x.options.controller == ControllerKind::kStateTransformationSo3;
+      }));
+  row("rigid-body plant, state transformation, flatness derivatives",
+      find(runs, [](const NamedRun& x) {
+        return x.study == "policies" && x.config.derivatives == ReferenceDerivatives::kFlatness;
+      }));
   return md;
 }
+
+/// The runs of the combined-case figure: CSV name and legend.
+struct CombinedFigureRun {
+  const char* file;
+  const char* title;
+  ControllerKind controller;
+};
+const std::vector<CombinedFigureRun> kCombinedFigure = {
+    {"st-backstepping", "backstepping + state transformation",
+     ControllerKind::kStateTransformation},
+    {"saa-pd", "PD + small-angle assumption", ControllerKind::kSmallAnglePd},
+    {"geometric", "geometric SE(3)", ControllerKind::kGeometric}};
 
 std::string plots_script() {
   std::string g;
@@ -459,6 +483,20 @@ std::string plots_script() {
         "_saa-pd.csv' every ::1 using 1:18 with lines lw 1.5 title 'PD + small-angle assumption'\n";
     g += "unset logscale y\nset yrange [*:*]\nset format y '%g'\nset key top left box opaque\n";
   }
+  // The robustness study's combined case (S8).
+  g += "set output 'robustness_combined_error.png'\n";
+  g += "set title 'Position error, circle2160 on a plant that is not the model: mass +20 %, "
+       "wind 0.5 N, noise 1, rotor lag 30 ms'\n";
+  g += "set xlabel 't [s]'\nset ylabel 'error [m]'\nset logscale y\nset yrange [1e-4:3]\n"
+       "set format y '10^{%T}'\nset key bottom right box opaque\n";
+  std::string plot = "plot ";
+  for (std::size_t i = 0; i < kCombinedFigure.size(); ++i) {
+    if (i > 0) plot += ", ";
+    plot += "'robustness_combined_" + std::string(kCombinedFigure[i].file) +
+            ".csv' every ::1 using 1:18 with lines lw 1.5 title '" + kCombinedFigure[i].title + "'";
+  }
+  g += plot + "\n";
+  g += "unset logscale y\nset yrange [*:*]\nset format y '%g'\nset key top left box opaque\n";
   return g;
 }
 
@@ -505,6 +543,10 @@ int main(int argc, char** argv) {
   for (const ModelKind m : {kRigid, kPaper}) {
     runs.push_back(make_run("geometric", 2160.0, ControllerKind::kGeometric, m, kA, kRigidMap));
   }
+  runs.push_back(
+      make_run("policies", 2160.0, ControllerKind::kStateTransformationSo3, kRigid, kA, kRigidMap));
+  runs.push_back(
+      make_run("policies", 2160.0, kSt, kRigid, ReferenceDerivatives::kFlatness, kRigidMap));
 
   for (NamedRun& r : runs) {
     const quadctl::Validation v = quadctl::validate(r.config);
@@ -569,6 +611,28 @@ int main(int argc, char** argv) {
   const std::string checked = claims(runs);
   const std::string studies = demo_studies(runs);
 
+  // The robustness study (S8): the fault table, the margins, the combined case's error.
+  std::vector<quadctl_examples::StudyController> fault_controllers;
+  for (const CombinedFigureRun& c : kCombinedFigure) {
+    fault_controllers.push_back(quadctl_examples::study_controller(c.file, c.controller));
+    if (!quadctl_examples::write_combined_csv(dir + "/robustness_combined_" + c.file + ".csv",
+                                              fault_controllers.back())) {
+      std::fprintf(stderr, "paper_comparison: cannot write into '%s'\n", dir.c_str());
+      return 2;
+    }
+  }
+  fault_controllers.push_back(
+      quadctl_examples::study_controller("st-so3", ControllerKind::kStateTransformationSo3));
+  const std::string robustness =
+      "Steady-state RMS error [mm] (t ≥ 10 s); the controllers get the nominal parameters, the "
+      "rigid-body plant the faulty ones:\n\n" +
+      quadctl_examples::fault_table(fault_controllers) +
+      "\nLatency and rotor-lag margins: the largest transport delay (controller to rotors) and "
+      "first-order rotor time constant with which each controller flies circle2160 without "
+      "diverging (diverged: the run left the Euler domain or became non-finite, a step reported "
+      "an error, or the steady-state RMS error exceeds " +
+      num(quadctl_examples::kDivergedSteadyRmsM) + " m):\n\n" + quadctl_examples::margins_table();
+
   // report.md
   std::string md = "# quadctl: the paper's comparison, reproduced\n\n";
   md +=
@@ -609,6 +673,18 @@ int main(int argc, char** argv) {
   md +=
       "\nIts moment is the rigid body's, so on the paper model, eq. (3), it meets a model that "
       "is not its own.\n";
+  md +=
+      "\n### Policies of the cascade: attitude law and derivative source (circle2160, rigid "
+      "body)\n\n";
+  md += quadctl_examples::markdown_header("controller, derivatives");
+  for (const NamedRun& r : runs) {
+    if (r.study == "policies") md += quadctl_examples::markdown_row(label(r), r.outcome.summary);
+  }
+  md +=
+      "\n`st-so3` is the state transformation's position law with the geometric SO(3) attitude "
+      "law; `flatness` takes the reference angles' derivatives from the reference alone.\n";
+  md += "\n## Robustness: a plant that is not the model (circle2160)\n\n" + robustness;
+  md += "\n![combined case](robustness_combined_error.png)\n";
   md += "\n## Figures\n\n";
   for (const char* sc : {"circle720", "circle2160"}) {
     for (const char* c : {"st-backstepping", "saa-pd"}) {
@@ -625,7 +701,8 @@ int main(int argc, char** argv) {
       !write_file(dir + "/plots.gp", plots_script()) ||
       !write_file(dir + "/readme-demo-table.md", table + tail) ||
       !write_file(dir + "/readme-demo-claims.md", checked + tail) ||
-      !write_file(dir + "/readme-demo-studies.md", studies + tail)) {
+      !write_file(dir + "/readme-demo-studies.md", studies + tail) ||
+      !write_file(dir + "/readme-demo-robustness.md", robustness + tail)) {
     std::fprintf(stderr, "paper_comparison: cannot write into '%s'\n", dir.c_str());
     return 2;
   }

@@ -5,6 +5,8 @@
 
 #include <quadctl/quadctl.hpp>
 
+#include <array>
+
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -68,12 +70,58 @@ struct Scenario {
   int substeps = 1;         ///< RK4 sub-steps per period
 };
 
+/// The plant that is not the controller's model, and the sensors (docs/cli.md §2; every default
+/// is "no fault"). The controller always gets the nominal parameters.
+struct FaultOptions {
+  double mass_error = 0.0;     ///< F: the plant's mass is (1 + F) × nominal
+  double inertia_error = 0.0;  ///< F: the plant's I_xx, I_yy, I_zz are (1 + F) × nominal
+  std::array<double, 3> wind{{0.0, 0.0, 0.0}};  ///< constant force [N], world frame
+  /// S: sensor noise σ = S × (1 cm, 2 cm/s, 0.5°, 0.05 rad/s) on position, velocity, Euler
+  /// angles and Euler-angle rates, every axis.
+  double noise = 0.0;
+  double rotor_lag = 0.0;         ///< first-order rotor time constant, up and down [s]
+  int latency = 0;                ///< transport delay controller → rotors [control periods]
+  std::uint64_t seed = 0;         ///< seed of the noise
+  double initial_roll_deg = 0.0;  ///< the start state's roll (at rest) [°]
+
+  /// The sensor noise σ of S = 1.
+  static constexpr double kPositionSigma = 0.01;   ///< [m]
+  static constexpr double kVelocitySigma = 0.02;   ///< [m/s]
+  static constexpr double kEulerSigmaDeg = 0.5;    ///< [°]
+  static constexpr double kEulerRateSigma = 0.05;  ///< [rad/s]
+};
+
+/// The fault injection of quadctl::simulate() for these options.
+inline quadctl::FaultConfig<double> make_faults(const FaultOptions& f) {
+  quadctl::FaultConfig<double> c;
+  c.disturbance.wind_force = quadctl::Vector3<double>(f.wind[0], f.wind[1], f.wind[2]);
+  c.motors.time_constant_up = f.rotor_lag;
+  c.motors.time_constant_down = f.rotor_lag;
+  c.sensor.position_sigma.setConstant(f.noise * FaultOptions::kPositionSigma);
+  c.sensor.velocity_sigma.setConstant(f.noise * FaultOptions::kVelocitySigma);
+  c.sensor.euler_sigma.setConstant(f.noise * quadctl::deg_to_rad(FaultOptions::kEulerSigmaDeg));
+  c.sensor.euler_rate_sigma.setConstant(f.noise * FaultOptions::kEulerRateSigma);
+  c.sensor.seed = f.seed;
+  c.latency_periods = f.latency;
+  return c;
+}
+
+/// The plant's parameters for these options (the controller keeps `nominal`).
+inline quadctl::QuadrotorParameters<double> plant_parameters(
+    const quadctl::QuadrotorParameters<double>& nominal, const FaultOptions& f) {
+  quadctl::ParameterErrors<double> e;
+  e.mass = f.mass_error;
+  e.inertia.setConstant(f.inertia_error);
+  return quadctl::with_errors(nominal, e);
+}
+
 /// What to run the scenario with.
 struct RunOptions {
   ControllerKind controller = ControllerKind::kStateTransformation;
   ModelKind model = ModelKind::kPaper;
   quadctl::ReferenceDerivatives derivatives = quadctl::ReferenceDerivatives::kAnalytic;
   quadctl::TorqueMapping torque_mapping = quadctl::TorqueMapping::kPaperModel;
+  FaultOptions faults;
 };
 
 /// Result of a run: how it ended, its tracking metrics and the first controller error.
@@ -164,12 +212,13 @@ RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
   using Config = std::decay_t<decltype(std::declval<Controller>().config())>;
   const Config config = make_config(sc, opt, static_cast<const Config*>(nullptr));
   Controller controller(params, config);
-  const Plant plant(params);
+  const Plant plant(plant_parameters(params, opt.faults));
   const auto circle = quadctl::AscendingCircle<double>::from_degrees(
       sc.degrees, sc.duration, sc.radius, sc.climb_rate, sc.yaw_rate);
   // The paper's start: at rest, level, at (0, 1, 0), yaw 0.
   quadctl::EulerState<double> start;
   start.position = quadctl::Vector3<double>(0.0, 1.0, 0.0);
+  start.euler.x() = quadctl::deg_to_rad(opt.faults.initial_roll_deg);
   typename Plant::State state = Plant::from_euler_state(start);
   quadctl::SimulationConfig<double> timing;
   timing.duration = sc.duration;
@@ -177,20 +226,21 @@ RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
   timing.substeps = sc.substeps;
   quadctl::TrackingMetrics<double> metrics(sc.duration);
   RunOutcome out;
-  out.result = quadctl::simulate(plant, controller, circle, state, timing, [&](const auto& s) {
-    metrics.add(s);
-    // s.control is the step that ran at t_k, k = s.period - 1.
-    if (s.control->status.is_error()) {
-      if (out.first_error_period == 0) {
-        out.first_error_period = s.period;
-        out.first_error_time = static_cast<double>(s.period - 1) * sc.dt;
-        out.first_error_status = s.control->status;
-      }
-      ++out.error_periods;
-    }
-    if (csv != nullptr) write_csv_row(csv, s, csv_suffix);
-    return true;
-  });
+  out.result = quadctl::simulate(
+      plant, controller, circle, state, timing, make_faults(opt.faults), [&](const auto& s) {
+        metrics.add(s);
+        // s.control is the step that ran at t_k, k = s.period - 1.
+        if (s.control->status.is_error()) {
+          if (out.first_error_period == 0) {
+            out.first_error_period = s.period;
+            out.first_error_time = static_cast<double>(s.period - 1) * sc.dt;
+            out.first_error_status = s.control->status;
+          }
+          ++out.error_periods;
+        }
+        if (csv != nullptr) write_csv_row(csv, s, csv_suffix);
+        return true;
+      });
   out.summary = metrics.summary();
   return out;
 }
@@ -265,6 +315,17 @@ inline std::string metrics_json_fields(const quadctl::TrackingSummary<double>& m
          ", \"error_steps\": " + std::to_string(static_cast<long long>(m.error_steps));
 }
 
+/// The faults of a run as one JSON object (every field, zero when not used).
+inline std::string faults_json(const FaultOptions& f) {
+  return "{\"mass_error\": " + json_number(f.mass_error) +
+         ", \"inertia_error\": " + json_number(f.inertia_error) + ", \"wind\": [" +
+         json_number(f.wind[0]) + ", " + json_number(f.wind[1]) + ", " + json_number(f.wind[2]) +
+         "], \"noise\": " + json_number(f.noise) + ", \"rotor_lag\": " + json_number(f.rotor_lag) +
+         ", \"latency\": " + std::to_string(f.latency) +
+         ", \"seed\": " + std::to_string(static_cast<unsigned long long>(f.seed)) +
+         ", \"initial_tilt_deg\": " + json_number(f.initial_roll_deg) + "}";
+}
+
 /// One JSON object: the controller, the scenario's parameters, the options and the metrics.
 inline std::string summary_json(const Scenario& sc, const RunOptions& opt, const RunOutcome& r) {
   char head[256];
@@ -280,7 +341,7 @@ inline std::string summary_json(const Scenario& sc, const RunOptions& opt, const
          ", \"substeps\": " + std::to_string(sc.substeps) +
          ", \"periods\": " + std::to_string(static_cast<long long>(r.result.periods_run)) +
          ", \"status\": \"" + quadctl::to_string(r.result.status) + "\", " +
-         metrics_json_fields(r.summary) + "}";
+         metrics_json_fields(r.summary) + ", \"faults\": " + faults_json(opt.faults) + "}";
 }
 
 /// Markdown table header of the tracking metrics (first column: `label_name`).

@@ -179,6 +179,58 @@ struct BadInvocation {
 class CircleTrackingBadUsage : public CircleTrackingCli,
                                public ::testing::WithParamInterface<BadInvocation> {};
 
+// Every fault flag reaches the summary JSON, by name and value.
+TEST_F(CircleTrackingCli, SummaryNamesEveryFaultUsed) {
+  const RunResult r =
+      run("--model rigid-body --degrees 720 --duration 4 --mass-error 0.1 --inertia-error -0.2 "
+          "--wind 0.25,-0.5,0 --noise 0.5 --rotor-lag 0.02 --latency 2 --seed 18446744073709551615 "
+          "--initial-tilt 10 --summary '" +
+          path("f.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = read_file(path("f.json"));
+  for (const char* key :
+       {"\"faults\": {\"mass_error\": 0.1, \"inertia_error\": -0.2, \"wind\": [0.25, -0.5, 0], "
+        "\"noise\": 0.5, \"rotor_lag\": 0.02, \"latency\": 2, \"seed\": 18446744073709551615, "
+        "\"initial_tilt_deg\": 10}"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << " missing in " << json;
+  }
+}
+
+// Without fault flags the JSON still names the faults, all zero; the run is the plain one.
+TEST_F(CircleTrackingCli, SummaryWithoutFaultsSaysNone) {
+  const RunResult r = run("--degrees 720 --duration 2 --summary '" + path("n.json") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = read_file(path("n.json"));
+  EXPECT_NE(json.find("\"faults\": {\"mass_error\": 0, \"inertia_error\": 0, \"wind\": [0, 0, "
+                      "0], \"noise\": 0, \"rotor_lag\": 0, \"latency\": 0, \"seed\": 0, "
+                      "\"initial_tilt_deg\": 0}"),
+            std::string::npos)
+      << json;
+}
+
+// A fault reaches the plant, not the controller: a 20 % heavier plant, flown by a controller that
+// believes the nominal mass, sags by g F/(1 + k1 k2) = 0.392 m (hand value), which dominates the
+// steady RMS error.
+TEST_F(CircleTrackingCli, FaultFlagsChangeTheRunAsExpected) {
+  const RunResult nominal = run("--model rigid-body --summary '" + path("a.json") + "'");
+  ASSERT_EQ(nominal.exit_code, 0) << nominal.err;
+  const RunResult heavy =
+      run("--model rigid-body --mass-error 0.2 --summary '" + path("b.json") + "'");
+  ASSERT_EQ(heavy.exit_code, 0) << heavy.err;
+  auto steady = [](const std::string& json) {
+    const std::string key = "\"steady_rms_error_m\": ";
+    const std::size_t at = json.find(key);
+    return at == std::string::npos ? -1.0 : std::stod(json.substr(at + key.size()));
+  };
+  const double a = steady(read_file(path("a.json")));
+  const double b = steady(read_file(path("b.json")));
+  EXPECT_LT(a, 1e-3);
+  // The altitude sag g F/(1 + k1 k2) = 9.806 * 0.2 / 5 = 0.392 m, plus a horizontal part from the
+  // mis-scaled centripetal feed-forward (measured 0.403 m in all): within 0.39 .. 0.45 m.
+  EXPECT_GT(b, 0.39);
+  EXPECT_LT(b, 0.45);
+}
+
 TEST_P(CircleTrackingBadUsage, ExitsTwoNamingTheFlagAndWritesNothing) {
   const BadInvocation& bad = GetParam();
   const std::string outputs =
@@ -229,7 +281,24 @@ INSTANTIATE_TEST_SUITE_P(
         BadInvocation{"--degrees 1e6 --duration 1", "--degrees"},
         BadInvocation{"--degrees 2160 --duration 0.1 --dt 0.01", "--degrees"},
         BadInvocation{"--radius 1e4", "--radius"},
-        BadInvocation{"--degrees 45837 --radius 10", "--radius"}),
+        BadInvocation{"--degrees 45837 --radius 10", "--radius"},
+        // The fault flags: each bounded, each naming itself.
+        BadInvocation{"--mass-error -1", "--mass-error"},
+        BadInvocation{"--mass-error 10", "--mass-error"},
+        BadInvocation{"--mass-error nan", "--mass-error"},
+        BadInvocation{"--inertia-error -0.95", "--inertia-error"},
+        BadInvocation{"--inertia-error x", "--inertia-error"},
+        BadInvocation{"--wind 1,2", "--wind"}, BadInvocation{"--wind 1,2,3,4", "--wind"},
+        BadInvocation{"--wind a,b,c", "--wind"}, BadInvocation{"--wind 0,0,101", "--wind"},
+        BadInvocation{"--wind 0,inf,0", "--wind"}, BadInvocation{"--wind ,,", "--wind"},
+        BadInvocation{"--noise -0.1", "--noise"}, BadInvocation{"--noise 101", "--noise"},
+        BadInvocation{"--rotor-lag -0.01", "--rotor-lag"},
+        BadInvocation{"--rotor-lag 1.5", "--rotor-lag"}, BadInvocation{"--latency -1", "--latency"},
+        BadInvocation{"--latency 33", "--latency"}, BadInvocation{"--latency 1.5", "--latency"},
+        BadInvocation{"--seed -1", "--seed"},
+        BadInvocation{"--seed 18446744073709551616", "--seed"},
+        BadInvocation{"--seed 1e3", "--seed"}, BadInvocation{"--initial-tilt 90", "--initial-tilt"},
+        BadInvocation{"--initial-tilt -95", "--initial-tilt"}),
     [](const ::testing::TestParamInfo<BadInvocation>& param) {
       return "case" + std::to_string(param.index);
     });

@@ -18,7 +18,7 @@ endif()
 execute_process(
   COMMAND
     "${CMAKE_COMMAND}" "-DDOCUMENT=${DOCUMENT}"
-    "-DFRAGMENTS=${OUTPUT_DIR}/readme-demo-table.md|${OUTPUT_DIR}/readme-demo-claims.md|${OUTPUT_DIR}/readme-demo-studies.md"
+    "-DFRAGMENTS=${OUTPUT_DIR}/readme-demo-table.md|${OUTPUT_DIR}/readme-demo-claims.md|${OUTPUT_DIR}/readme-demo-studies.md|${OUTPUT_DIR}/readme-demo-robustness.md"
     "-DFIX=`cmake --build build/demo --target update_readme_figures`" -P
     "${here}/../../cmake/figures/check_blocks.cmake"
   RESULT_VARIABLE rc)
