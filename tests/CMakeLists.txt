@@ -21,3 +21,9 @@ add_test(NAME architecture.layers
          COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
 set_tests_properties(architecture.layers PROPERTIES LABELS architecture)
+
+# clang-format on every C and C++ file (skipped where clang-format is missing).
+add_test(NAME format.clang_format
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/format/check_format.cmake)
+set_tests_properties(format.clang_format PROPERTIES LABELS format SKIP_RETURN_CODE 77)

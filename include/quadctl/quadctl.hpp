@@ -27,6 +27,7 @@
 #include "quadctl/vehicle/rotor_allocation.hpp"
 #include "quadctl/vehicle/rotor_layout.hpp"
 #include "quadctl/vehicle/rotor_map.hpp"
+#include "quadctl/vehicle/thrust_curve.hpp"
 
 #include "quadctl/model/euler_drift.hpp"
 #include "quadctl/model/plant_concept.hpp"
@@ -52,6 +53,7 @@
 #include "quadctl/control/controller_config.hpp"
 #include "quadctl/control/flatness.hpp"
 #include "quadctl/control/geometric_controller.hpp"
+#include "quadctl/control/output/setpoints.hpp"
 #include "quadctl/control/position/position_command.hpp"
 #include "quadctl/control/position/state_transformation_law.hpp"
 #include "quadctl/control/reference_attitude.hpp"

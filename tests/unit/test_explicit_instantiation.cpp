@@ -58,6 +58,19 @@ template struct quadctl::detail::WrenchFacet<float, 4>;
 template struct quadctl::detail::WrenchFacet<double, 4>;
 
 // ---------------------------------------------------------------------------------------------
+// vehicle/thrust_curve.hpp, control/output/setpoints.hpp
+template struct quadctl::ThrustCurve<float>;
+template struct quadctl::ThrustCurve<double>;
+template struct quadctl::MotorCommands<float, 4>;
+template struct quadctl::MotorCommands<double, 4>;
+template struct quadctl::MotorCommands<float, 6>;
+template struct quadctl::MotorCommands<double, 6>;
+template struct quadctl::RateSetpoint<float>;
+template struct quadctl::RateSetpoint<double>;
+template struct quadctl::AttitudeSetpoint<float>;
+template struct quadctl::AttitudeSetpoint<double>;
+
+// ---------------------------------------------------------------------------------------------
 // core
 // ---------------------------------------------------------------------------------------------
 template struct quadctl::SinCos<float>;

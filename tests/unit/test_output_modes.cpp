@@ -1,0 +1,186 @@
+// The outputs firmware takes (control/output/setpoints.hpp, vehicle/thrust_curve.hpp), each
+// against an independent computation:
+// - thrust curve: the forward model t = (1 − k) u + k u² evaluated on the computed command gives
+//   back the demand (k = 0, 0.3, 0.7, 1), k = 1 is u = Ω/Ω_max (speed linear in the command),
+//   battery compensation by (V_ref/V)², clamping reported;
+// - rate setpoint: a pure roll error at a level, resting state gives ω = (−k7 e, 0, 0) by hand; on
+//   the reference the setpoint is the reference attitude's own body rate, R_dᵀ Ṙ_d by central
+//   differences of Eigen AngleAxis rotations; the geometric form equals the Euler form's first
+//   order near the reference;
+// - attitude setpoint: the quaternion is Eigen's Rz Ry Rx.
+#include <gtest/gtest.h>
+
+#include "unit/test_support.hpp"
+
+#include <quadctl/control/cascade_controller.hpp>
+#include <quadctl/control/output/setpoints.hpp>
+#include <quadctl/vehicle/thrust_curve.hpp>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+
+namespace {
+
+using quadctl::ThrustCurve;
+using quadctl::Vector3;
+using quadctl::Vector4;
+using quadctl_test::ScalarName;
+using quadctl_test::Scalars;
+
+template <class S>
+class ThrustCurveTest : public ::testing::Test {};
+TYPED_TEST_SUITE(ThrustCurveTest, Scalars, ScalarName);
+
+TYPED_TEST(ThrustCurveTest, CommandsInvertTheBlendedModel) {
+  using S = TypeParam;
+  for (const S k : {S(0), S(0.3), S(0.7), S(1)}) {
+    ThrustCurve<S> c;
+    c.thrust_model_factor = k;
+    c.max_rotor_thrust = S(7.5);
+    ASSERT_TRUE(quadctl::validate(c).ok);
+    Vector4<S> thrust(S(0), S(0.75), S(3.75), S(7.5));
+    const auto cmd = quadctl::normalised_motor_commands<S, 4>(c, thrust, S(0));
+    EXPECT_FALSE(cmd.clamped);
+    for (int i = 0; i < 4; ++i) {
+      const S u = cmd.command(i);
+      const S forward = (S(1) - k) * u + k * u * u;  // the model, evaluated independently
+      EXPECT_NEAR(forward, thrust(i) / S(7.5), S(8) * quadctl_test::eps<S>()) << "k " << k;
+      EXPECT_GE(u, S(0));
+      EXPECT_LE(u, S(1));
+    }
+  }
+}
+
+TYPED_TEST(ThrustCurveTest, QuadraticCurveIsSpeedLinearInTheCommand) {
+  using S = TypeParam;
+  const quadctl::QuadrotorParameters<S> p;
+  const ThrustCurve<S> c = ThrustCurve<S>::for_parameters(p);
+  const Vector4<S> speed(p.min_rotor_speed, S(200), S(350), p.max_rotor_speed);
+  const auto cmd = quadctl::normalised_motor_commands_for_speeds<S, 4>(c, p, speed, S(0));
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(cmd.command(i), speed(i) / p.max_rotor_speed, S(8) * quadctl_test::eps<S>());
+}
+
+// A battery at V: the largest thrust is T_max (V/V_ref)², so the same thrust needs the demand
+// (V_ref/V)² times larger; at V = V_ref/√2 it doubles.
+TYPED_TEST(ThrustCurveTest, BatteryCompensationAndClamping) {
+  using S = TypeParam;
+  ThrustCurve<S> c;
+  c.thrust_model_factor = S(0);  // linear: the command is the normalised thrust itself
+  c.max_rotor_thrust = S(8);
+  c.reference_voltage = S(16.8);
+  const Eigen::Matrix<S, 2, 1> thrust(S(2), S(3.6));
+  const auto full = quadctl::normalised_motor_commands<S, 2>(c, thrust, S(16.8));
+  EXPECT_NEAR(full.command(0), S(0.25), S(4) * quadctl_test::eps<S>());
+  const S low = S(16.8) / std::sqrt(S(2));
+  const auto half = quadctl::normalised_motor_commands<S, 2>(c, thrust, low);
+  EXPECT_NEAR(half.command(0), S(0.5), S(8) * quadctl_test::eps<S>());
+  EXPECT_NEAR(half.command(1), S(0.9), S(8) * quadctl_test::eps<S>());
+  EXPECT_FALSE(half.clamped);
+  const auto over = quadctl::normalised_motor_commands<S, 2>(c, thrust, S(8));
+  EXPECT_TRUE(over.clamped);
+  EXPECT_EQ(over.command(1), S(1));
+  const auto bad_voltage =
+      quadctl::normalised_motor_commands<S, 2>(c, thrust, std::numeric_limits<S>::quiet_NaN());
+  EXPECT_TRUE(bad_voltage.clamped);
+  EXPECT_NEAR(bad_voltage.command(0), S(0.25), S(4) * quadctl_test::eps<S>());
+  const Eigen::Matrix<S, 2, 1> nan_thrust(std::numeric_limits<S>::quiet_NaN(), S(-1));
+  const auto nan_cmd = quadctl::normalised_motor_commands<S, 2>(c, nan_thrust, S(16.8));
+  EXPECT_TRUE(nan_cmd.clamped);
+  EXPECT_EQ(nan_cmd.command(0), S(0));
+  EXPECT_EQ(nan_cmd.command(1), S(0));
+}
+
+TYPED_TEST(ThrustCurveTest, ValidationNamesTheField) {
+  using S = TypeParam;
+  ThrustCurve<S> c;
+  c.max_rotor_thrust = S(1);
+  c.thrust_model_factor = S(1.5);
+  EXPECT_STREQ(quadctl::validate(c).field, "thrust_model_factor");
+  c.thrust_model_factor = S(0.5);
+  c.max_rotor_thrust = S(0);
+  EXPECT_STREQ(quadctl::validate(c).field, "max_rotor_thrust");
+  c.max_rotor_thrust = S(1);
+  c.reference_voltage = S(-1);
+  EXPECT_STREQ(quadctl::validate(c).field, "reference_voltage");
+}
+
+template <class S>
+class SetpointTest : public ::testing::Test {};
+TYPED_TEST_SUITE(SetpointTest, Scalars, ScalarName);
+
+// Level, at rest, hovering on the reference but rolled by e: the outer loop asks φ̇ = −k7 e.
+TYPED_TEST(SetpointTest, RollErrorAtRestGivesMinusK7TimesTheError) {
+  using S = TypeParam;
+  const quadctl::QuadrotorParameters<S> p;
+  // Without reference-angle derivatives (the analytic ones would feed forward the drift the
+  // tilted thrust starts), so that the hand value is the outer loop alone.
+  quadctl::ControllerConfig<S> config;
+  config.derivatives = quadctl::ReferenceDerivatives::kNone;
+  quadctl::StateTransformationController<S> ctl(p, config);
+  quadctl::EulerState<S> x;
+  x.euler.x() = S(0.1);
+  quadctl::ControlOutput<S> out;
+  ctl.step(x, quadctl::TrajectorySample<S>{}, out);
+  const quadctl::RateSetpoint<S> sp =
+      quadctl::rate_setpoint_from_euler_backstepping(config.gains, x, out);
+  // At rest on the reference position the reference roll is 0: e7 = 0.1, the setpoint
+  // φ̇_sp = −12 · 0.1 = −1.2 rad/s; at roll 0.1 and θ = 0, ω = W Θ̇ = (φ̇, 0, 0) for Θ̇ = (φ̇, 0, 0).
+  EXPECT_NEAR(sp.body_rate.x(), S(-1.2), S(1e-5));
+  EXPECT_NEAR(sp.body_rate.y(), S(0), S(1e-5));
+  EXPECT_NEAR(sp.body_rate.z(), S(0), S(1e-5));
+  EXPECT_EQ(sp.thrust, out.requested_input(0));
+  // The geometric form with the same gain: e_R = sin(0.1) about x, so −12 sin 0.1.
+  const quadctl::RateSetpoint<S> geo =
+      quadctl::rate_setpoint_from_reference_attitude<S>(Vector3<S>::Constant(S(12)), x, out);
+  EXPECT_NEAR(geo.body_rate.x(), S(-12) * std::sin(S(0.1)), S(1e-5));
+}
+
+/// Θ_d(t), Θ̇_d(t) of a smooth attitude.
+template <class S>
+void reference_attitude(S t, Vector3<S>& e, Vector3<S>& de) {
+  const Vector3<S> a(S(0.3), S(-0.2), S(1.1));
+  const Vector3<S> w(S(0.7), S(1.3), S(0.4));
+  for (int i = 0; i < 3; ++i) {
+    e(i) = a(i) * std::sin(w(i) * t);
+    de(i) = a(i) * w(i) * std::cos(w(i) * t);
+  }
+}
+
+// On the reference (Θ = Θ_d, e = 0) both rate setpoints are the reference attitude's body rate
+// Ω = vee(R_dᵀ Ṙ_d), here with Ṙ_d by central differences of Eigen's rotations (double only).
+TEST(SetpointDouble, OnTheReferenceTheRateIsTheReferencesBodyRate) {
+  using S = double;
+  for (const S t : {0.4, 1.7, 3.1}) {
+    Vector3<S> e, de;
+    reference_attitude(t, e, de);
+    quadctl::ControlOutput<S> out;
+    out.reference_euler = e;
+    out.reference_euler_rate = de;
+    out.errors.attitude.setZero();
+    quadctl::EulerState<S> x;
+    x.euler = e;
+    x.euler_rate = de;
+    const S h = 1e-5;
+    Vector3<S> ep, dp, em, dm;
+    reference_attitude(t + h, ep, dp);
+    reference_attitude(t - h, em, dm);
+    const Eigen::Matrix3d rdot =
+        (quadctl_test::zyx_angle_axis(ep) - quadctl_test::zyx_angle_axis(em)) / (2 * h);
+    const Eigen::Matrix3d skew = quadctl_test::zyx_angle_axis(e).transpose() * rdot;
+    const Vector3<S> omega(skew(2, 1), skew(0, 2), skew(1, 0));
+    const quadctl::BacksteppingGains<S> g;
+    const auto euler_sp = quadctl::rate_setpoint_from_euler_backstepping(g, x, out);
+    const auto geo_sp =
+        quadctl::rate_setpoint_from_reference_attitude<S>(Vector3<S>::Constant(12.0), x, out);
+    EXPECT_LT((euler_sp.body_rate - omega).norm(), 1e-8) << t;
+    EXPECT_LT((geo_sp.body_rate - omega).norm(), 1e-8) << t;
+    const quadctl::AttitudeSetpoint<S> att = quadctl::attitude_setpoint(out);
+    EXPECT_LT((att.body_rate - omega).norm(), 1e-8) << t;
+    EXPECT_LT((att.attitude.toRotationMatrix() - quadctl_test::zyx_angle_axis(e)).norm(), 1e-14);
+  }
+}
+
+}  // namespace
