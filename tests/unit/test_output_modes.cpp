@@ -14,6 +14,10 @@
 
 #include <quadctl/control/cascade_controller.hpp>
 #include <quadctl/control/output/setpoints.hpp>
+#include <quadctl/model/rigid_body_model.hpp>
+#include <quadctl/paper/scenarios.hpp>
+#include <quadctl/simulation/closed_loop.hpp>
+#include <quadctl/simulation/tracking_metrics.hpp>
 #include <quadctl/vehicle/thrust_curve.hpp>
 
 #include <Eigen/Geometry>
@@ -181,6 +185,78 @@ TEST(SetpointDouble, OnTheReferenceTheRateIsTheReferencesBodyRate) {
     EXPECT_LT((att.body_rate - omega).norm(), 1e-8) << t;
     EXPECT_LT((att.attitude.toRotationMatrix() - quadctl_test::zyx_angle_axis(e)).norm(), 1e-14);
   }
+}
+
+/// The state transformation flown in rate mode: its rate setpoint goes to a firmware-style rate
+/// loop (τ = J K_ω (ω_sp − ω) + ω × J ω, proportional with the gyroscopic term) that runs at the
+/// same period, then the "+" rotor map. A Controller (is_controller) of its own, so that simulate()
+/// flies it.
+class RateModeFlight {
+ public:
+  using Config = quadctl::ControllerConfigd;
+  RateModeFlight(const quadctl::QuadrotorParametersd& p, const Config& c, double rate_gain)
+      : params_(p), config_(c), outer_(p, c), rate_gain_(rate_gain) {}
+  quadctl::Status step(const quadctl::EulerStated& x, const quadctl::TrajectorySampled& ref,
+                       quadctl::ControlOutputd& out) noexcept {
+    outer_.step(x, ref, out);
+    const quadctl::RateSetpoint<double> sp =
+        quadctl::rate_setpoint_from_euler_backstepping(config_.gains, x, out);
+    const Vector3<double> omega =
+        quadctl::body_rate_matrix(quadctl::EulerTrig<double>(x.euler)) * x.euler_rate;
+    const Vector3<double> inertia(params_.inertia_xx, params_.inertia_yy, params_.inertia_zz);
+    const Vector3<double> torque = inertia.cwiseProduct(rate_gain_ * (sp.body_rate - omega)) +
+                                   omega.cross(Vector3<double>(inertia.cwiseProduct(omega)));
+    out.requested_input = Vector4<double>(sp.thrust, torque.x(), torque.y(), torque.z());
+    const quadctl::RotorCommand<double> rotors =
+        quadctl::input_to_rotor_speeds(params_, out.requested_input);
+    out.rotor_speed = rotors.speed;
+    out.achieved_input = rotors.achieved.u;
+    out.omega_r = rotors.achieved.omega_r;
+    return out.status;
+  }
+  quadctl::Status step(const quadctl::VehicleState<double>& x,
+                       const quadctl::TrajectorySampled& ref,
+                       quadctl::ControlOutputd& out) noexcept {
+    return quadctl::detail::step_from_vehicle_state(*this, x, ref, out);
+  }
+  void reset() noexcept { outer_.reset(); }
+  double control_period() const noexcept { return config_.control_period; }
+  quadctl::Validation validation() const noexcept { return outer_.validation(); }
+  static const char* name() noexcept { return "st-backstepping, rate mode"; }
+
+ private:
+  quadctl::QuadrotorParametersd params_;
+  Config config_;
+  quadctl::StateTransformationControllerd outer_;
+  double rate_gain_;
+};
+static_assert(quadctl::is_controller<RateModeFlight, double>::value,
+              "the rate-mode adapter fulfils the Controller contract");
+
+// The rate setpoint flies: circle2160 on the rigid body through a proportional rate loop at the
+// same 100 Hz. The rate loop adds a first-order lag 1/K_ω to the attitude loop, which the
+// backstepping's inner loop no longer cancels: measured steady RMS 3.59 mm at K_ω = 40/s (7.18 mm
+// at 20/s, 1.80 mm at 80/s: the error scales with the lag). The bound 6 mm holds 40/s with a
+// margin; a broken setpoint fails it by far (measured while writing this test: the feed-forward
+// Θ̇_d dropped gives 78 mm; the attitude error with the wrong sign leaves the Euler domain).
+TEST(RateModeClosedLoop, TracksCircle2160ThroughAFirmwareRateLoop) {
+  const quadctl::QuadrotorParametersd p;
+  quadctl::ControllerConfigd c;
+  c.torque_mapping = quadctl::TorqueMapping::kRigidBody;
+  RateModeFlight flight(p, c, 40.0);
+  const quadctl::RigidBodyModeld plant(p);
+  const auto scenario = quadctl::circle2160<double>();
+  auto state = quadctl::to_rigid_body_state(scenario.start);
+  quadctl::TrackingMetrics<double> metrics(scenario.duration);
+  const auto result = quadctl::simulate(plant, flight, scenario.trajectory, state,
+                                        quadctl::SimulationConfig<double>{}, [&](const auto& s) {
+                                          metrics.add(s);
+                                          return true;
+                                        });
+  ASSERT_EQ(result.status, quadctl::SimulationStatus::kCompleted);
+  std::printf("rate mode, circle2160 steady RMS: %.3f mm\n",
+              metrics.summary().steady_rms_error_m * 1e3);
+  EXPECT_LT(metrics.summary().steady_rms_error_m, 6e-3);
 }
 
 }  // namespace
