@@ -15,6 +15,7 @@ option(QUADCTL_BUILD_BENCHMARKS "Build the quadctl benchmarks (needs Google Benc
 option(QUADCTL_INSTALL "Generate the quadctl install target" ${QUADCTL_IS_TOP_LEVEL})
 option(QUADCTL_STRICT_WARNINGS "Treat warnings as errors in tests and examples" ON)
 option(QUADCTL_BUILD_DOCS "Generate the Doxygen API reference (target docs; needs doxygen)" OFF)
+option(QUADCTL_BUILD_PYTHON "Build the quadctl Python module and its tests (needs pybind11, Python dev)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(QuadctlDependencies)
@@ -26,6 +27,18 @@ target_include_directories(
   quadctl INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(quadctl INTERFACE Eigen3::Eigen)
+
+# The C API (docs/c-api.md): include/quadctl/c/quadctl_c.h and the one C++ file that implements
+# it. Linking quadctl::c_api compiles src/quadctl_c.cpp into the linking target (a firmware's
+# own flags apply; its project needs CXX enabled). The C++ library stays header-only.
+add_library(quadctl_c_api INTERFACE)
+add_library(quadctl::c_api ALIAS quadctl_c_api)
+set_target_properties(quadctl_c_api PROPERTIES EXPORT_NAME c_api)
+target_sources(
+  quadctl_c_api
+  INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src/quadctl_c.cpp>
+            $<INSTALL_INTERFACE:$<INSTALL_PREFIX>/${CMAKE_INSTALL_DATADIR}/quadctl/src/quadctl_c.cpp>)
+target_link_libraries(quadctl_c_api INTERFACE quadctl)
 
 if(QUADCTL_BUILD_TESTS OR QUADCTL_BUILD_EXAMPLES OR QUADCTL_BUILD_BENCHMARKS)
   include(QuadctlWarnings)
@@ -50,4 +63,8 @@ endif()
 
 if(QUADCTL_BUILD_DOCS)
   include(QuadctlDocs)
+endif()
+
+if(QUADCTL_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -18,6 +18,38 @@ if(NOT TARGET Eigen3::Eigen)
   message(FATAL_ERROR "quadctl: Eigen3::Eigen was neither found nor fetched")
 endif()
 
+# The examples' command line and JSON (examples/monte_carlo.cpp; the library stays Eigen-only):
+# Debian libcli11-dev and nlohmann-json3-dev, otherwise fetched. Both are header-only; SYSTEM
+# keeps the strict warnings of quadctl_warnings out of their headers when they are fetched.
+if(QUADCTL_BUILD_EXAMPLES)
+  FetchContent_Declare(
+    CLI11
+    URL https://github.com/CLIUtils/CLI11/archive/refs/tags/v2.3.2.tar.gz
+    URL_HASH SHA256=aac0ab42108131ac5d3344a9db0fdf25c4db652296641955720a4fbe52334e22
+    SYSTEM
+    FIND_PACKAGE_ARGS 2.1 CONFIG)
+  # Only consulted when CLI11 is fetched.
+  set(CLI11_BUILD_TESTS OFF)
+  set(CLI11_BUILD_EXAMPLES OFF)
+  set(CLI11_BUILD_DOCS OFF)
+  set(CLI11_INSTALL OFF)
+  set(CLI11_PRECOMPILED OFF)
+  FetchContent_Declare(
+    nlohmann_json
+    URL https://github.com/nlohmann/json/releases/download/v3.11.2/json.tar.xz
+    URL_HASH SHA256=8c4b26bf4b422252e13f332bc5e388ec0ab5c3443d24399acb675e68278d341f
+    SYSTEM
+    FIND_PACKAGE_ARGS 3.10 CONFIG)
+  # Only consulted when nlohmann_json is fetched.
+  set(JSON_BuildTests OFF)
+  set(JSON_Install OFF)
+  FetchContent_MakeAvailable(CLI11 nlohmann_json)
+  if(NOT TARGET CLI11::CLI11 OR NOT TARGET nlohmann_json::nlohmann_json)
+    message(FATAL_ERROR "quadctl: CLI11::CLI11 or nlohmann_json::nlohmann_json was neither found nor fetched")
+  endif()
+  find_package(Threads REQUIRED)
+endif()
+
 if(QUADCTL_BUILD_TESTS)
   FetchContent_Declare(
     GTest

@@ -1,12 +1,16 @@
 # install(EXPORT) with a Config file and an ARCH_INDEPENDENT version file, so that
-# find_package(quadctl CONFIG) + target_link_libraries(app PRIVATE quadctl::quadctl) works.
+# find_package(quadctl CONFIG) + target_link_libraries(app PRIVATE quadctl::quadctl) works (and
+# quadctl::c_api for the C API).
 include(CMakePackageConfigHelpers)
 include(GNUInstallDirs)
 
 set(QUADCTL_CMAKE_DIR "${CMAKE_INSTALL_DATADIR}/cmake/quadctl")
 
+# The headers, among them the C API's include/quadctl/c/quadctl_c.h; its implementation file goes
+# to <datadir>/quadctl/src, where the exported quadctl::c_api target points.
 install(DIRECTORY include/quadctl DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
-install(TARGETS quadctl EXPORT quadctlTargets)
+install(FILES src/quadctl_c.cpp DESTINATION "${CMAKE_INSTALL_DATADIR}/quadctl/src")
+install(TARGETS quadctl quadctl_c_api EXPORT quadctlTargets)
 install(
   EXPORT quadctlTargets
   NAMESPACE quadctl::

@@ -7,6 +7,12 @@ add_executable(paper_comparison paper_comparison.cpp)
 target_link_libraries(paper_comparison PRIVATE quadctl::quadctl quadctl_warnings)
 target_include_directories(paper_comparison PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 
+# Monte Carlo campaigns (docs/monte-carlo.md): CLI11 and nlohmann_json (cmake/QuadctlDependencies.cmake).
+add_executable(monte_carlo monte_carlo.cpp)
+target_link_libraries(monte_carlo PRIVATE quadctl::quadctl quadctl_warnings CLI11::CLI11
+                                          nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(monte_carlo PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
 add_executable(closed_loop_example closed_loop_example.cpp)
 target_link_libraries(closed_loop_example PRIVATE quadctl::quadctl quadctl_warnings)
 
@@ -66,9 +72,10 @@ add_custom_target(
     "-DBY=the Cortex-M4F check (`update_readme_figures`)" -P
     ${PROJECT_SOURCE_DIR}/tests/embedded/cortex_m4_check.cmake
   COMMAND
-    ${CMAKE_COMMAND} -DDOCUMENTS=${PROJECT_SOURCE_DIR}/README.md
+    ${CMAKE_COMMAND} "-DDOCUMENTS=${PROJECT_SOURCE_DIR}/README.md|${PROJECT_SOURCE_DIR}/docs/c-api.md"
     -DFRAGMENTS=${quadctl_demo_fragments}
-    -DOPTIONAL_FRAGMENTS=${quadctl_embedded_dir}/readme-embedded-sizes.md -P
+    "-DOPTIONAL_FRAGMENTS=${quadctl_embedded_dir}/readme-embedded-sizes.md|${quadctl_embedded_dir}/readme-embedded-c-api-sizes.md"
+    -P
     ${QUADCTL_FIGURES_DIR}/update_blocks.cmake
   USES_TERMINAL VERBATIM
   COMMENT "Rewriting the README's demo and Cortex-M4F figure blocks")

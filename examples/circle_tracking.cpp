@@ -8,6 +8,7 @@
 //                 [--torque-map paper|rigid-body] [--csv FILE] [--summary FILE] [--compare]
 //                 [--mass-error F] [--inertia-error F] [--wind FX,FY,FZ] [--noise S]
 //                 [--rotor-lag TAU] [--latency N] [--seed N] [--initial-tilt DEG]
+//                 [--integral on|off] [--preset paper|flight]
 //
 // Inputs are bounded to what can be flown (kUsage states the bounds): |D| <= 1e6 degrees,
 // 0 < T <= 1e6 s, 0 <= R <= 1e4 m, |VZ| <= 100 m/s, |W| <= 100 rad/s, and the circle's
@@ -77,7 +78,8 @@ const char* const kUsage =
     "                       [--compare]\n"
     "                       [--mass-error F] [--inertia-error F] [--wind FX,FY,FZ]\n"
     "                       [--noise S] [--rotor-lag TAU] [--latency N] [--seed N]\n"
-    "                       [--initial-tilt DEG]\n"
+    "                       [--initial-tilt DEG] [--integral on|off]\n"
+    "                       [--preset paper|flight]\n"
     "Defaults: st-backstepping, 2160 degrees in 20 s, radius 1 m, climb 0.1 m/s, yaw rate 0,\n"
     "dt 0.01 s, 1 RK4 sub-step, paper model, analytic derivatives, torque map = model.\n"
     "--compare runs st-backstepping and saa-pd (and geometric or st-so3 third when it is the\n"
@@ -93,6 +95,10 @@ const char* const kUsage =
     "seeded by --seed N (0 .. 2^64-1, default 0); --rotor-lag TAU first-order rotors [s] (in\n"
     "[0, 1]); --latency N control periods from controller to rotors (0 .. 32);\n"
     "--initial-tilt DEG start at rest with that roll (in (-90, 90)).\n"
+    "--preset flight: ControllerConfig::for_flight() (disturbance estimation, flatness\n"
+    "derivatives, rigid-body torque map, attitude gains 10/s; overrides --derivatives and\n"
+    "--torque-map); --integral on: integral action in the altitude and position loops. Neither\n"
+    "applies to geometric.\n"
     "Bounds: |D| <= 1e6 degrees, 0 < T <= 1e6 s, 0 <= R <= 1e4 m, |VZ| <= 100 m/s,\n"
     "|W| <= 100 rad/s, 0 < DT <= T with at most 1e8 periods, 1 <= N <= 100000; the circle's\n"
     "angular rate w = D*pi/180/T at most 100 rad/s, its speed |w|*R at most 1e3 m/s and its\n"
@@ -208,7 +214,8 @@ Options parse(int argc, char** argv) {
                        flag == "--derivatives" || flag == "--torque-map" || flag == "--csv" ||
                        flag == "--summary" || flag == "--mass-error" || flag == "--inertia-error" ||
                        flag == "--wind" || flag == "--noise" || flag == "--rotor-lag" ||
-                       flag == "--latency" || flag == "--seed" || flag == "--initial-tilt";
+                       flag == "--latency" || flag == "--seed" || flag == "--initial-tilt" ||
+                       flag == "--integral" || flag == "--preset";
     if (!known) throw UsageError{flag + ": unknown flag (see --help)"};
     if (i + 1 >= argc) throw UsageError{flag + ": missing value"};
     const char* value = argv[++i];
@@ -254,6 +261,20 @@ Options parse(int argc, char** argv) {
     } else if (flag == "--csv" || flag == "--summary") {
       if (v.empty() || v[0] == '-') throw UsageError{flag + ": missing file name"};
       (flag == "--csv" ? o.csv_path : o.summary_path) = v;
+    } else if (flag == "--integral") {
+      if (v == "on")
+        o.run.integral = true;
+      else if (v == "off")
+        o.run.integral = false;
+      else
+        throw UsageError{flag + ": '" + v + "' is not on or off"};
+    } else if (flag == "--preset") {
+      if (v == "flight")
+        o.run.flight_preset = true;
+      else if (v == "paper")
+        o.run.flight_preset = false;
+      else
+        throw UsageError{flag + ": '" + v + "' is not paper or flight"};
     } else if (flag == "--wind") {
       o.run.faults.wind = parse_vector3(flag, v);
       for (const double f : o.run.faults.wind) {
@@ -324,6 +345,9 @@ Options parse(int argc, char** argv) {
                                ? quadctl::TorqueMapping::kRigidBody
                                : quadctl::TorqueMapping::kPaperModel;
   }
+  if (o.run.controller == ControllerKind::kGeometric && (o.run.integral || o.run.flight_preset))
+    throw UsageError{std::string(o.run.integral ? "--integral" : "--preset") +
+                     ": the geometric controller has no disturbance estimation or flight preset"};
   check_reference(o.scenario);
   // By identity, not by spelling (./out.csv, a hard or symbolic link); two character devices
   // (both to /dev/null, say) are fine.

@@ -431,12 +431,21 @@ struct CombinedFigureRun {
   const char* file;
   const char* title;
   ControllerKind controller;
+  bool flight_preset;
+  bool integral;
 };
+/// The paper's laws and the geometric controller, as they are (no estimation).
 const std::vector<CombinedFigureRun> kCombinedFigure = {
-    {"st-backstepping", "backstepping + state transformation",
-     ControllerKind::kStateTransformation},
-    {"saa-pd", "PD + small-angle assumption", ControllerKind::kSmallAnglePd},
-    {"geometric", "geometric SE(3)", ControllerKind::kGeometric}};
+    {"st-backstepping", "backstepping + state transformation", ControllerKind::kStateTransformation,
+     false, false},
+    {"saa-pd", "PD + small-angle assumption", ControllerKind::kSmallAnglePd, false, false},
+    {"geometric", "geometric SE(3)", ControllerKind::kGeometric, false, false}};
+/// The same with disturbance estimation.
+const std::vector<CombinedFigureRun> kCombinedFlightFigure = {
+    {"st-backstepping+flight", "state transformation, flight preset",
+     ControllerKind::kStateTransformation, true, false},
+    {"saa-pd+flight", "SAA PD, flight preset", ControllerKind::kSmallAnglePd, true, false},
+    {"saa-pd+integral", "SAA PD, integral action", ControllerKind::kSmallAnglePd, false, true}};
 
 std::string plots_script() {
   std::string g;
@@ -490,10 +499,13 @@ std::string plots_script() {
   g += "set xlabel 't [s]'\nset ylabel 'error [m]'\nset logscale y\nset yrange [1e-4:3]\n"
        "set format y '10^{%T}'\nset key bottom right box opaque\n";
   std::string plot = "plot ";
-  for (std::size_t i = 0; i < kCombinedFigure.size(); ++i) {
+  std::vector<CombinedFigureRun> all = kCombinedFigure;
+  all.insert(all.end(), kCombinedFlightFigure.begin(), kCombinedFlightFigure.end());
+  for (std::size_t i = 0; i < all.size(); ++i) {
     if (i > 0) plot += ", ";
-    plot += "'robustness_combined_" + std::string(kCombinedFigure[i].file) +
-            ".csv' every ::1 using 1:18 with lines lw 1.5 title '" + kCombinedFigure[i].title + "'";
+    plot += "'robustness_combined_" + std::string(all[i].file) +
+            ".csv' every ::1 using 1:18 with lines lw 1.5" +
+            (i >= kCombinedFigure.size() ? " dt 1" : " dt 2") + " title '" + all[i].title + "'";
   }
   g += plot + "\n";
   g += "unset logscale y\nset yrange [*:*]\nset format y '%g'\nset key top left box opaque\n";
@@ -623,9 +635,23 @@ int main(int argc, char** argv) {
   }
   fault_controllers.push_back(
       quadctl_examples::study_controller("st-so3", ControllerKind::kStateTransformationSo3));
+  for (const CombinedFigureRun& c : kCombinedFlightFigure) {
+    fault_controllers.push_back(quadctl_examples::study_controller(
+        c.file, c.controller, ReferenceDerivatives::kAnalytic, c.flight_preset, c.integral));
+    if (!quadctl_examples::write_combined_csv(dir + "/robustness_combined_" + c.file + ".csv",
+                                              fault_controllers.back())) {
+      std::fprintf(stderr, "paper_comparison: cannot write into '%s'\n", dir.c_str());
+      return 2;
+    }
+  }
   const std::string robustness =
       "Steady-state RMS error [mm] (t ≥ 10 s); the controllers get the nominal parameters, the "
-      "rigid-body plant the faulty ones:\n\n" +
+      "rigid-body plant the faulty ones. The first four columns are the laws as the paper and Lee "
+      "et al. give them (no disturbance estimation); `+flight` is ControllerConfig::for_flight() "
+      "(force observer with thrust-scale estimate, inertia-scale estimate, flatness derivatives, "
+      "attitude gains 10/s); `saa-pd+integral` the SAA with integral action (k_I = 2/s³). The "
+      "SAA's 125 mm nominal error is its own altitude sag (no tilt compensation of the thrust): "
+      "the observer's model includes the tilt and leaves it; integral action removes it.\n\n" +
       quadctl_examples::fault_table(fault_controllers) +
       "\nLatency and rotor-lag margins: the largest transport delay (controller to rotors) and "
       "first-order rotor time constant with which each controller flies circle2160 without "

@@ -9,7 +9,7 @@ gtest_discover_tests(quadctl_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Further suites, each in its own folder with its own CMakeLists.txt. (The libFuzzer target is
 # not a ctest suite: it needs clang and runs by time, see tests/fuzz/run_fuzz.sh.)
-foreach(suite consumer cli flight embedded figures)
+foreach(suite consumer cli flight embedded figures c_api monte_carlo)
   if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt")
     message(FATAL_ERROR "quadctl: test suite '${suite}' has no CMakeLists.txt")
   endif()

@@ -57,8 +57,11 @@ struct StudyController {
 
 inline StudyController study_controller(
     const std::string& label, ControllerKind c,
-    quadctl::ReferenceDerivatives d = quadctl::ReferenceDerivatives::kAnalytic) {
+    quadctl::ReferenceDerivatives d = quadctl::ReferenceDerivatives::kAnalytic,
+    bool flight_preset = false, bool integral = false) {
   StudyController s;
+  s.options.flight_preset = flight_preset;
+  s.options.integral = integral;
   s.label = label;
   s.options.controller = c;
   s.options.model = ModelKind::kRigidBody;
@@ -79,7 +82,15 @@ inline std::vector<StudyController> margin_controllers() {
       study_controller("st-so3 (flatness derivatives)", ControllerKind::kStateTransformationSo3,
                        ReferenceDerivatives::kFlatness),
       study_controller("saa-pd (analytic derivatives)", ControllerKind::kSmallAnglePd),
-      study_controller("geometric (flatness feed-forward)", ControllerKind::kGeometric)};
+      study_controller("geometric (flatness feed-forward)", ControllerKind::kGeometric),
+      study_controller("st-backstepping, flight preset", ControllerKind::kStateTransformation,
+                       ReferenceDerivatives::kAnalytic, true),
+      study_controller("st-so3, flight preset", ControllerKind::kStateTransformationSo3,
+                       ReferenceDerivatives::kAnalytic, true),
+      study_controller("saa-pd, flight preset", ControllerKind::kSmallAnglePd,
+                       ReferenceDerivatives::kAnalytic, true),
+      study_controller("saa-pd, integral on", ControllerKind::kSmallAnglePd,
+                       ReferenceDerivatives::kAnalytic, false, true)};
 }
 
 /// A run diverged: it did not complete (it left the Euler domain or became non-finite), a step

@@ -121,6 +121,13 @@ struct RunOptions {
   ModelKind model = ModelKind::kPaper;
   quadctl::ReferenceDerivatives derivatives = quadctl::ReferenceDerivatives::kAnalytic;
   quadctl::TorqueMapping torque_mapping = quadctl::TorqueMapping::kPaperModel;
+  /// The cascades' configuration: the paper's defaults, or ControllerConfig::for_flight()
+  /// (disturbance estimation, flatness derivatives, rigid-body torque map, attitude gains 10/s;
+  /// `derivatives` and `torque_mapping` are then the preset's).
+  bool flight_preset = false;
+  /// Integral action in the altitude and position loops (EstimationConfig::force = kIntegral, k_I
+  /// = 2/s³) on top of the configuration.
+  bool integral = false;
   FaultOptions faults;
 };
 
@@ -191,8 +198,13 @@ void write_csv_row(std::FILE* f, const Sample& s, const char* suffix) {
 inline quadctl::ControllerConfig<double> make_config(const Scenario& sc, const RunOptions& opt,
                                                      const quadctl::ControllerConfig<double>*) {
   quadctl::ControllerConfig<double> config;
-  config.derivatives = opt.derivatives;
-  config.torque_mapping = opt.torque_mapping;
+  if (opt.flight_preset) {
+    config = quadctl::ControllerConfig<double>::for_flight();
+  } else {
+    config.derivatives = opt.derivatives;
+    config.torque_mapping = opt.torque_mapping;
+  }
+  if (opt.integral) config.estimation.force = quadctl::ForceEstimation::kIntegral;
   config.control_period = sc.dt;
   return config;
 }
@@ -203,6 +215,40 @@ inline quadctl::GeometricConfig<double> make_config(const Scenario& sc, const Ru
   quadctl::GeometricConfig<double> config;
   config.control_period = sc.dt;
   return config;
+}
+
+/// One closed-loop run of `controller` on `plant` along `trajectory` from `start` with the timing
+/// of `sc` and `faults`: the tracking metrics and the first controller error; one CSV row per
+/// period to `csv` when not null (with `csv_suffix` as an extra last column when not null).
+template <class Plant, class Controller, class Trajectory>
+RunOutcome fly(const Plant& plant, Controller& controller, const Trajectory& trajectory,
+               const quadctl::EulerState<double>& start, const Scenario& sc,
+               const quadctl::FaultConfig<double>& faults, std::FILE* csv = nullptr,
+               const char* csv_suffix = nullptr) {
+  typename Plant::State state = Plant::from_euler_state(start);
+  quadctl::SimulationConfig<double> timing;
+  timing.duration = sc.duration;
+  timing.control_period = sc.dt;
+  timing.substeps = sc.substeps;
+  quadctl::TrackingMetrics<double> metrics(sc.duration);
+  RunOutcome out;
+  out.result =
+      quadctl::simulate(plant, controller, trajectory, state, timing, faults, [&](const auto& s) {
+        metrics.add(s);
+        // s.control is the step that ran at t_k, k = s.period - 1.
+        if (s.control->status.is_error()) {
+          if (out.first_error_period == 0) {
+            out.first_error_period = s.period;
+            out.first_error_time = static_cast<double>(s.period - 1) * sc.dt;
+            out.first_error_status = s.control->status;
+          }
+          ++out.error_periods;
+        }
+        if (csv != nullptr) write_csv_row(csv, s, csv_suffix);
+        return true;
+      });
+  out.summary = metrics.summary();
+  return out;
 }
 
 template <class Controller, class Plant>
@@ -219,30 +265,7 @@ RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
   quadctl::EulerState<double> start;
   start.position = quadctl::Vector3<double>(0.0, 1.0, 0.0);
   start.euler.x() = quadctl::deg_to_rad(opt.faults.initial_roll_deg);
-  typename Plant::State state = Plant::from_euler_state(start);
-  quadctl::SimulationConfig<double> timing;
-  timing.duration = sc.duration;
-  timing.control_period = sc.dt;
-  timing.substeps = sc.substeps;
-  quadctl::TrackingMetrics<double> metrics(sc.duration);
-  RunOutcome out;
-  out.result = quadctl::simulate(
-      plant, controller, circle, state, timing, make_faults(opt.faults), [&](const auto& s) {
-        metrics.add(s);
-        // s.control is the step that ran at t_k, k = s.period - 1.
-        if (s.control->status.is_error()) {
-          if (out.first_error_period == 0) {
-            out.first_error_period = s.period;
-            out.first_error_time = static_cast<double>(s.period - 1) * sc.dt;
-            out.first_error_status = s.control->status;
-          }
-          ++out.error_periods;
-        }
-        if (csv != nullptr) write_csv_row(csv, s, csv_suffix);
-        return true;
-      });
-  out.summary = metrics.summary();
-  return out;
+  return fly(plant, controller, circle, start, sc, make_faults(opt.faults), csv, csv_suffix);
 }
 
 }  // namespace detail
@@ -341,7 +364,10 @@ inline std::string summary_json(const Scenario& sc, const RunOptions& opt, const
          ", \"substeps\": " + std::to_string(sc.substeps) +
          ", \"periods\": " + std::to_string(static_cast<long long>(r.result.periods_run)) +
          ", \"status\": \"" + quadctl::to_string(r.result.status) + "\", " +
-         metrics_json_fields(r.summary) + ", \"faults\": " + faults_json(opt.faults) + "}";
+         metrics_json_fields(r.summary) + ", \"preset\": \"" +
+         (opt.flight_preset ? "flight" : "paper") +
+         "\", \"integral\": " + (opt.integral ? "true" : "false") +
+         ", \"faults\": " + faults_json(opt.faults) + "}";
 }
 
 /// Markdown table header of the tracking metrics (first column: `label_name`).

@@ -51,6 +51,8 @@
 #include "quadctl/control/control_output.hpp"
 #include "quadctl/control/controller_concepts.hpp"
 #include "quadctl/control/controller_config.hpp"
+#include "quadctl/control/estimation/angular_disturbance_observer.hpp"
+#include "quadctl/control/estimation/force_estimator.hpp"
 #include "quadctl/control/flatness.hpp"
 #include "quadctl/control/geometric_controller.hpp"
 #include "quadctl/control/output/setpoints.hpp"

@@ -12,6 +12,15 @@
 /// - Order of one step: altitude (eqs. (7)–(11), (14)) → yaw (eqs. (32), (34)) → position law
 ///   and reference roll/pitch (eqs. (15)–(25); or the SAA of paper/small_angle_law.hpp) →
 ///   attitude law (eqs. (26)–(34) with a torque mapping; or geometric SO(3)) → rotor map.
+/// - Disturbance estimation (ControllerConfig::estimation, off by default; the flight preset
+///   ControllerConfig::for_flight() turns it on): the translational estimate (d̂, θ̂) of
+///   control/estimation/force_estimator.hpp enters the altitude and position loops as
+///   ũ1 = g + a_z − d̂_z (d̂_z = 0 when θ̂ is estimated), a_h = A_h − d̂_h with the jet of d̂,
+///   u1 = θ̂ m ũ1 / (cos φ cos θ) and the predicted acceleration R e_z u1 / (θ̂ m) + d̂_h; the
+///   attitude-level estimate of control/estimation/angular_disturbance_observer.hpp corrects the
+///   attitude law's torque τ (whichever the law): τ − I δ̂ (additive observer) or τ/κ̂ (inertia
+///   scale). Both are updated after each successful step from its measured state, achieved input
+///   and status (anti-windup: no update where a guard acted).
 #pragma once
 
 #include "quadctl/control/attitude/attitude_command.hpp"
@@ -21,6 +30,8 @@
 #include "quadctl/control/control_output.hpp"
 #include "quadctl/control/controller_concepts.hpp"
 #include "quadctl/control/controller_config.hpp"
+#include "quadctl/control/estimation/angular_disturbance_observer.hpp"
+#include "quadctl/control/estimation/force_estimator.hpp"
 #include "quadctl/control/position/position_command.hpp"
 #include "quadctl/control/position/state_transformation_law.hpp"
 #include "quadctl/control/reference_attitude.hpp"
@@ -37,7 +48,8 @@ namespace quadctl {
 
 /// Cascade controller for a position law (StateTransformationLaw; the paper's SmallAngleLaw) and
 /// an attitude law (EulerBacksteppingAttitude, the paper's; GeometricSo3Attitude).
-/// Holds only fixed-size state (the command filter and the last Ωr); no allocation.
+/// Holds only fixed-size state (the command filter, the last Ωr and the disturbance estimates);
+/// no allocation.
 template <class Scalar, class PositionLaw, class AttitudeLaw = EulerBacksteppingAttitude>
 class CascadeController {
   static_assert(
@@ -67,7 +79,15 @@ class CascadeController {
         rotor_coeff_(params),
         inv_mass_(Scalar(1) / params.mass),
         tan_max_tilt_(std::tan(config.limits.max_reference_tilt)),
-        max_thrust_(params.max_thrust()) {}
+        max_thrust_(params.max_thrust()),
+        force_estimator_(
+            config.estimation, is_positive_finite(params.gravity) ? params.gravity : Scalar(1),
+            is_positive_finite(config.control_period) ? config.control_period : Scalar(1),
+            estimates_thrust_scale<PositionLaw>::value),
+        angular_observer_(
+            config.estimation, params,
+            is_positive_finite(config.control_period) ? config.control_period : Scalar(1)),
+        estimating_(config.estimation.enabled()) {}
 
   /// Result of validating the parameters, then the configuration. A step with an invalid
   /// one returns kInvalidConfiguration and zero rotor speeds.
@@ -85,10 +105,20 @@ class CascadeController {
   /// The attitude law's name.
   static constexpr const char* attitude_law_name() noexcept { return AttitudeLaw::kName; }
 
-  /// Forgets the command filter and the last rotor speeds (call before a new flight).
+  /// The translational disturbance estimate (d̂, θ̂) (control/estimation/force_estimator.hpp).
+  const ForceEstimator<Scalar>& force_estimator() const noexcept { return force_estimator_; }
+  /// The attitude-level estimate δ̂ or κ̂ (control/estimation/angular_disturbance_observer.hpp).
+  const AngularDisturbanceObserver<Scalar>& angular_observer() const noexcept {
+    return angular_observer_;
+  }
+
+  /// Forgets the command filter, the last rotor speeds and the disturbance estimates (call before
+  /// a new flight).
   void reset() noexcept {
     filter_.clear();
     last_omega_r_ = Scalar(0);
+    force_estimator_.clear();
+    angular_observer_.clear();
   }
 
   /// One control step from the vehicle state as an estimator gives it (quaternion attitude,
@@ -110,6 +140,7 @@ class CascadeController {
           if (!all_finite(filter_.value(), filter_.rate(), filter_.accel())) filter_.clear();
         });
     if (!status.is_error()) last_omega_r_ = out.omega_r;
+    if (estimating_) update_estimates(status, out);
     return status;
   }
 
@@ -127,6 +158,19 @@ class CascadeController {
     const BacksteppingTerms<Scalar> alt =
         backstepping_step(g.k1, g.k2, e1, de1, ref.acceleration.z());
     Scalar collective = params_.gravity + alt.command;
+    // The translational estimate: d̂ with its jet (zero when off), θ̂ (1 when off).
+    Vector3<Scalar> d_hat = Vector3<Scalar>::Zero();
+    Vector3<Scalar> d_rate = Vector3<Scalar>::Zero();
+    Vector3<Scalar> d_accel = Vector3<Scalar>::Zero();
+    Scalar scale = Scalar(1);
+    const Vector3<Scalar> position_error = x.position - ref.position;
+    if (force_estimator_.enabled()) {
+      d_hat = force_estimator_.acceleration();
+      d_rate = force_estimator_.acceleration_rate(position_error);
+      d_accel = force_estimator_.acceleration_accel(Vector3<Scalar>(x.velocity - ref.velocity));
+      scale = force_estimator_.thrust_scale();
+      collective -= d_hat.z();
+    }
     // With u1 from eq. (11) the altitude loop is feedback-linearised: z̈ = a_z exactly, so
     // ë1 = a_z − z̈_d, and the derivatives of ũ1 follow exactly.
     // kFlatness takes ũ1's derivatives from the reference alone (z⃛_d, z⁗_d).
@@ -136,6 +180,10 @@ class CascadeController {
       const CommandDerivatives<Scalar, Scalar> dcol = pd_command_derivatives(
           pdz.x(), pdz.y(), de1, alt.command - ref.acceleration.z(), ref.jerk.z(), ref.snap.z());
       col = ValueRateAccel<Scalar>{collective, dcol.rate, dcol.accel};
+    }
+    if (force_estimator_.enabled()) {
+      col.rate -= d_rate.z();
+      col.accel -= d_accel.z();
     }
     // An altitude command that overflowed (±inf, or NaN from inf − inf) says nothing about
     // where the exact value lies (an intermediate may overflow while the result is finite):
@@ -154,11 +202,14 @@ class CascadeController {
       tilt_cosine = lim.min_tilt_cosine;
       out.status.set(StatusFlag::kTiltCompensationLimited);
     }
-    Scalar u1 = PositionLaw::thrust(params_.mass, collective, tilt_cosine);
+    // The thrust scale θ̂ multiplies the mass (exactly 1 when not estimated).
+    const Scalar thrust_mass =
+        force_estimator_.estimates_thrust_scale() ? params_.mass * scale : params_.mass;
+    Scalar u1 = PositionLaw::thrust(thrust_mass, collective, tilt_cosine);
     // The tilt compensation never asks for more than the rotors give: beyond that it would only
     // take the rotors' room for the roll/pitch torque that levels the vehicle.
     if (PositionLaw::kCompensatesTilt && u1 > max_thrust_) {
-      const Scalar uncompensated = params_.mass * collective;
+      const Scalar uncompensated = thrust_mass * collective;
       u1 = std::max(uncompensated, max_thrust_);
       out.status.set(StatusFlag::kTiltCompensationLimited);
     }
@@ -176,8 +227,21 @@ class CascadeController {
     loop.reference_accel = ref.acceleration.template head<2>();
     loop.reference_jerk = ref.jerk.template head<2>();
     loop.reference_snap = ref.snap.template head<2>();
-    loop.predicted_accel = thrust_direction(trig).template head<2>() * (u1 * inv_mass_);
-    const HorizontalCommand<Scalar> pos = PositionLaw::horizontal_command(config_, loop);
+    const Vector3<Scalar> thrust_dir = thrust_direction(trig);
+    loop.predicted_accel = thrust_dir.template head<2>() * (u1 * inv_mass_);
+    if (force_estimator_.enabled()) {
+      // The model completed by the estimate: R e_z u1 / (θ̂ m) + d̂.
+      loop.predicted_accel =
+          thrust_dir.template head<2>() * (u1 * inv_mass_ / scale) + d_hat.template head<2>();
+    }
+    HorizontalCommand<Scalar> pos = PositionLaw::horizontal_command(config_, loop);
+    if (force_estimator_.enabled()) {
+      // The estimate enters the feed-forward: A_h − d̂_h, with the jet of d̂.
+      pos.terms.command -= d_hat.template head<2>();
+      pos.accel.value -= d_hat.template head<2>();
+      pos.accel.rate -= d_rate.template head<2>();
+      pos.accel.accel -= d_accel.template head<2>();
+    }
     ValueRateAccel<Vector2<Scalar>> a_jet = pos.accel;
     if (at_floor) {
       // At the ũ1 floor the reference angles are a guarded fallback, as under the tilt limit:
@@ -214,8 +278,13 @@ class CascadeController {
     }
 
     // The attitude law: eqs. (26)–(34) and a torque mapping, or geometric SO(3).
-    const AttitudeCommand<Scalar> att = AttitudeLaw::torque(config_, attitude_constants_, params_,
-                                                            x, trig, att_ref, yaw, last_omega_r_);
+    AttitudeCommand<Scalar> att = AttitudeLaw::torque(config_, attitude_constants_, params_, x,
+                                                      trig, att_ref, yaw, last_omega_r_);
+    Vector3<Scalar> body_rate = Vector3<Scalar>::Zero();
+    if (angular_observer_.enabled()) {
+      att.torque = angular_observer_.corrected(att.torque);
+      body_rate = body_rate_matrix(trig) * x.euler_rate;
+    }
 
     out.requested_input = Vector4<Scalar>(u1, att.torque.x(), att.torque.y(), att.torque.z());
     const RotorCommand<Scalar> rotors =
@@ -236,6 +305,40 @@ class CascadeController {
     out.commanded_accel = Vector3<Scalar>(ra.horizontal_accel.x(), ra.horizontal_accel.y(),
                                           collective - params_.gravity);
     out.collective_accel = collective;
+    if (estimating_) {
+      // What update_estimates() needs once the step is known to be valid.
+      force_sample_.error = position_error;
+      force_sample_.velocity = x.velocity;
+      force_sample_.thrust_direction = thrust_dir;
+      force_sample_.thrust_accel = out.achieved_input(0) * inv_mass_;
+      angular_sample_.body_rate = body_rate;
+      angular_sample_.torque = out.achieved_input.template tail<3>();
+      angular_sample_.omega_r = out.omega_r;
+      if (angular_observer_.mode() == TorqueEstimation::kInertiaScale) {
+        // The instrument of the inertia-scale estimate: the reference's body angular
+        // acceleration, W(Θ_d) Θ̈_d + Ẇ(Θ_d, Θ̇_d) Θ̇_d (noise-free under kFlatness).
+        const EulerTrig<Scalar> trig_d(att_ref.euler);
+        angular_sample_.reference_accel =
+            body_rate_matrix(trig_d) * att_ref.euler_accel +
+            body_rate_matrix_derivative(trig_d, att_ref.euler_rate) * att_ref.euler_rate;
+      }
+    }
+  }
+
+  // After a step: a successful one updates the estimates from its sample (no update where a
+  // guard acted: anti-windup); one that reported an error updates nothing and breaks the
+  // observers' chain of samples (they must not difference across it).
+  void update_estimates(Status status, const Output& out) noexcept {
+    if (status.is_error()) {
+      force_estimator_.interrupt();
+      angular_observer_.interrupt();
+      return;
+    }
+    const bool guarded = out.status.guard_acted();
+    force_sample_.guarded = guarded;
+    angular_sample_.guarded = guarded;
+    force_estimator_.update(force_sample_);
+    angular_observer_.update(angular_sample_);
   }
 
   QuadrotorParameters<Scalar> params_;
@@ -250,6 +353,11 @@ class CascadeController {
   Scalar tan_max_tilt_;  ///< tan(limits.max_reference_tilt)
   Scalar max_thrust_;    ///< 4 b Ω_max² [N]
   Scalar last_omega_r_ = Scalar(0);
+  ForceEstimator<Scalar> force_estimator_;
+  AngularDisturbanceObserver<Scalar> angular_observer_;
+  bool estimating_;  ///< config.estimation.enabled()
+  ForceSample<Scalar> force_sample_;
+  AngularSample<Scalar> angular_sample_;
 };
 
 /// The paper's controller: backstepping with the exact state transformation, Euler backstepping

@@ -6,25 +6,28 @@
 ///
 /// PositionLaw, for scalar type S: a type L with
 /// - `L::kName` (const char*) and `L::kCompensatesTilt` (bool: u1 is divided by cos φ cos θ);
-/// - `static horizontal_command(const ControllerConfig<S>&, const HorizontalLoopInput<S>&)
-///   noexcept -> HorizontalCommand<S>`: the commanded horizontal acceleration with its first two
-///   time derivatives per `ControllerConfig::derivatives`, and the loop's errors;
-/// - `static reference(a_jet, collective_jet, yaw_jet, sin ψ, cos ψ, g, max tilt, tan(max tilt))
-///   noexcept -> ReferenceAttitude<S>`: reference roll and pitch with their derivatives, the tilt
+/// - `static horizontal_command(config, loop) noexcept -> HorizontalCommand<S>` for a
+///   `const ControllerConfig<S>&` and a `const HorizontalLoopInput<S>&`: the commanded horizontal
+///   acceleration with its first two time derivatives per `ControllerConfig::derivatives`, and the
+///   loop's errors;
+/// - `static reference(a, collective, yaw, sin_yaw, cos_yaw, g, max_tilt, tan_max_tilt)` noexcept,
+///   returning `ReferenceAttitude<S>`: reference roll and pitch with their derivatives, the tilt
 ///   limit applied (kReferenceTiltLimited), finite for every finite input with ũ1 > 0;
 /// - `static thrust(m, ũ1, cos φ cos θ) noexcept -> S`: the collective thrust [N].
 ///
 /// AttitudeLaw, for scalar type S: a type L with
 /// - `L::kName` (const char*);
-/// - `L::Constants<S>`, constructible from (QuadrotorParameters<S>, ControllerConfig<S>): the
-///   per-configuration constants (no division per step);
-/// - `static torque(config, constants, params, EulerState<S>, EulerTrig<S>,
-///   AttitudeReference<S>, BacksteppingTerms<S> yaw, S Ωr) noexcept -> AttitudeCommand<S>`:
-///   the body torque and the law's errors, finite for every finite input.
+/// - `L::Constants<S>`, constructible from `QuadrotorParameters<S>` and `ControllerConfig<S>`:
+///   the per-configuration constants (no division per step);
+/// - `static torque(config, constants, params, x, trig, ref, yaw, omega_r)` noexcept, returning
+///   `AttitudeCommand<S>` for an `EulerState<S>` x, its `EulerTrig<S>`, an
+///   `AttitudeReference<S>`, the yaw loop's `BacksteppingTerms<S>` and Ωr: the body torque and
+///   the law's errors, finite for every finite input.
 ///
 /// Controller, for scalar type S: a type C with
-/// - `step(const EulerState<S>&, const TrajectorySample<S>&, ControlOutput<S>&) noexcept ->
-///   Status` and the same from a `VehicleState<S>`: always a finite output;
+/// - `step(x, ref, out) noexcept -> Status` for an `EulerState<S>` x, a `TrajectorySample<S>`
+///   ref and a `ControlOutput<S>&` out, and the same from a `VehicleState<S>`: always a finite
+///   output;
 /// - `reset() noexcept`, `control_period() const noexcept -> S` (the one cycle time),
 ///   `validation() const noexcept -> Validation`, `static name() -> const char*`.
 #pragma once

@@ -2,7 +2,7 @@
 /// The Trajectory contract, checked by `is_trajectory`.
 ///
 /// A Trajectory for scalar type S is a type T whose const member `sample(S t)` is noexcept and
-/// returns TrajectorySample<S>: the reference at time t [s] with position, velocity,
+/// returns `TrajectorySample<S>`: the reference at time t [s] with position, velocity,
 /// acceleration, jerk and snap [m, m/s, m/s², m/s³, m/s⁴] and yaw with its first two
 /// derivatives, every field consistent with the time derivative of the one before it (the
 /// conformance test checks this by central differences) and finite for every finite t.
