@@ -43,6 +43,8 @@
 
 #include <gtest/gtest.h>
 
+#include "conformance/conformance_support.hpp"
+
 #include <quadctl/control/control_output.hpp>
 #include <quadctl/control/controller_concepts.hpp>
 #include <quadctl/control/controller_config.hpp>
@@ -72,18 +74,6 @@
 #include <utility>
 
 namespace quadctl_conformance {
-
-#ifndef QUADCTL_CONFORMANCE_CASE_INDEX_NAME
-#define QUADCTL_CONFORMANCE_CASE_INDEX_NAME
-/// Names an instance by its index, as GoogleTest's default does; given explicitly because the
-/// variadic argument of INSTANTIATE_TYPED_TEST_SUITE_P must not be empty (clang -Wpedantic).
-struct CaseIndexName {
-  template <class T>
-  static std::string GetName(int index) {
-    return std::to_string(index);
-  }
-};
-#endif
 
 /// The scalar of controller C: what its control_period() returns (the contract says S).
 template <class C>

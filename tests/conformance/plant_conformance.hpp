@@ -35,6 +35,8 @@
 
 #include <gtest/gtest.h>
 
+#include "conformance/conformance_support.hpp"
+
 #include <quadctl/core/math.hpp>
 #include <quadctl/geometry/euler_state.hpp>
 #include <quadctl/integration/rk4.hpp>
@@ -53,18 +55,6 @@
 #include <utility>
 
 namespace quadctl_conformance {
-
-#ifndef QUADCTL_CONFORMANCE_CASE_INDEX_NAME
-#define QUADCTL_CONFORMANCE_CASE_INDEX_NAME
-/// Names an instance by its index, as GoogleTest's default does; given explicitly because the
-/// variadic argument of INSTANTIATE_TYPED_TEST_SUITE_P must not be empty (clang -Wpedantic).
-struct CaseIndexName {
-  template <class T>
-  static std::string GetName(int index) {
-    return std::to_string(index);
-  }
-};
-#endif
 
 /// The scalar S of QuadrotorParameters<S>.
 template <class T>
