@@ -9,6 +9,7 @@
 //                 [--mass-error F] [--inertia-error F] [--wind FX,FY,FZ] [--noise S]
 //                 [--rotor-lag TAU] [--latency N] [--seed N] [--initial-tilt DEG]
 //                 [--integral on|off] [--preset paper|flight]
+//                 [--layout plus|x] [--output MODE] [--rate-gain K]
 //
 // Inputs are bounded to what can be flown (kUsage states the bounds): |D| <= 1e6 degrees,
 // 0 < T <= 1e6 s, 0 <= R <= 1e4 m, |VZ| <= 100 m/s, |W| <= 100 rad/s, and the circle's
@@ -79,7 +80,8 @@ const char* const kUsage =
     "                       [--mass-error F] [--inertia-error F] [--wind FX,FY,FZ]\n"
     "                       [--noise S] [--rotor-lag TAU] [--latency N] [--seed N]\n"
     "                       [--initial-tilt DEG] [--integral on|off]\n"
-    "                       [--preset paper|flight]\n"
+    "                       [--preset paper|flight] [--layout plus|x]\n"
+    "                       [--output MODE] [--rate-gain K]\n"
     "Defaults: st-backstepping, 2160 degrees in 20 s, radius 1 m, climb 0.1 m/s, yaw rate 0,\n"
     "dt 0.01 s, 1 RK4 sub-step, paper model, analytic derivatives, torque map = model.\n"
     "--compare runs st-backstepping and saa-pd (and geometric or st-so3 third when it is the\n"
@@ -99,6 +101,14 @@ const char* const kUsage =
     "derivatives, rigid-body torque map, attitude gains 10/s; overrides --derivatives and\n"
     "--torque-map); --integral on: integral action in the altitude and position loops. Neither\n"
     "applies to geometric.\n"
+    "--layout x: an X frame (PX4's numbering): the controller mixes for it and the plant's\n"
+    "rotors are placed so; default plus (the paper's). --output: what the simulated firmware\n"
+    "takes: rotor-speeds (default, the controller's own mixing), wrench (u1..u4 through the\n"
+    "firmware's mixer), rates (collective thrust and body-rate setpoint through the firmware's\n"
+    "rate loop, gain --rate-gain K in (0, 1000] 1/s, default 40, then its mixer), attitude\n"
+    "(attitude quaternion and thrust through an attitude loop, then the rate loop),\n"
+    "normalised-motors (ESC commands in [0, 1] through the thrust curve). The CSV's rotor\n"
+    "columns follow the layout's numbering.\n"
     "Bounds: |D| <= 1e6 degrees, 0 < T <= 1e6 s, 0 <= R <= 1e4 m, |VZ| <= 100 m/s,\n"
     "|W| <= 100 rad/s, 0 < DT <= T with at most 1e8 periods, 1 <= N <= 100000; the circle's\n"
     "angular rate w = D*pi/180/T at most 100 rad/s, its speed |w|*R at most 1e3 m/s and its\n"
@@ -215,7 +225,8 @@ Options parse(int argc, char** argv) {
                        flag == "--summary" || flag == "--mass-error" || flag == "--inertia-error" ||
                        flag == "--wind" || flag == "--noise" || flag == "--rotor-lag" ||
                        flag == "--latency" || flag == "--seed" || flag == "--initial-tilt" ||
-                       flag == "--integral" || flag == "--preset";
+                       flag == "--integral" || flag == "--preset" || flag == "--layout" ||
+                       flag == "--output" || flag == "--rate-gain";
     if (!known) throw UsageError{flag + ": unknown flag (see --help)"};
     if (i + 1 >= argc) throw UsageError{flag + ": missing value"};
     const char* value = argv[++i];
@@ -275,6 +286,27 @@ Options parse(int argc, char** argv) {
         o.run.flight_preset = false;
       else
         throw UsageError{flag + ": '" + v + "' is not paper or flight"};
+    } else if (flag == "--layout") {
+      if (v == "plus")
+        o.run.layout = quadctl::QuadrotorFrame::kPlus;
+      else if (v == "x")
+        o.run.layout = quadctl::QuadrotorFrame::kX;
+      else
+        throw UsageError{flag + ": '" + v + "' is not plus or x"};
+    } else if (flag == "--output") {
+      if (v == "rotor-speeds")
+        o.run.output = quadctl::OutputMode::kRotorSpeeds;
+      else if (v == "wrench")
+        o.run.output = quadctl::OutputMode::kWrench;
+      else if (v == "rates")
+        o.run.output = quadctl::OutputMode::kBodyRates;
+      else if (v == "attitude")
+        o.run.output = quadctl::OutputMode::kAttitude;
+      else if (v == "normalised-motors")
+        o.run.output = quadctl::OutputMode::kNormalisedMotors;
+      else
+        throw UsageError{flag + ": '" + v +
+                         "' is not rotor-speeds, wrench, rates, attitude or normalised-motors"};
     } else if (flag == "--wind") {
       o.run.faults.wind = parse_vector3(flag, v);
       for (const double f : o.run.faults.wind) {
@@ -330,6 +362,9 @@ Options parse(int argc, char** argv) {
       } else if (flag == "--rotor-lag") {
         if (!(x >= 0.0 && x <= kMaxRotorLag)) throw UsageError{flag + ": must lie in [0, 1] s"};
         o.run.faults.rotor_lag = x;
+      } else if (flag == "--rate-gain") {
+        if (!(x > 0.0 && x <= 1000.0)) throw UsageError{flag + ": must lie in (0, 1000] 1/s"};
+        o.run.rate_gain = x;
       } else if (flag == "--initial-tilt") {
         if (!(std::fabs(x) < 90.0)) throw UsageError{flag + ": must lie in (-90, 90) degrees"};
         o.run.faults.initial_roll_deg = x;
@@ -363,10 +398,16 @@ Options parse(int argc, char** argv) {
 std::string human_report(const Scenario& sc, const RunOptions& opt, const RunOutcome& r) {
   const quadctl::TrackingSummary<double>& m = r.summary;
   char head[256];
+  std::string frame;
+  if (opt.layout != quadctl::QuadrotorFrame::kPlus ||
+      opt.output != quadctl::OutputMode::kRotorSpeeds) {
+    frame = std::string(", ") + quadctl::to_string(opt.layout) + " frame, output " +
+            quadctl::to_string(opt.output);
+  }
   std::snprintf(head, sizeof head,
-                "%s on the %s model: %.10g degrees in %.3g s (r = %.3g m, v_z = %.3g m/s)\n",
+                "%s on the %s model%s: %.10g degrees in %.3g s (r = %.3g m, v_z = %.3g m/s)\n",
                 quadctl_examples::to_string(opt.controller), quadctl_examples::to_string(opt.model),
-                sc.degrees, sc.duration, sc.radius, sc.climb_rate);
+                frame.c_str(), sc.degrees, sc.duration, sc.radius, sc.climb_rate);
   char body[512];
   std::snprintf(body, sizeof body,
                 "  rms_error_m        %.6f\n  steady_rms_error_m %.6f\n  max_error_m        %.6f\n"

@@ -129,6 +129,13 @@ struct RunOptions {
   /// = 2/s³) on top of the configuration.
   bool integral = false;
   FaultOptions faults;
+  /// The vehicle's rotor frame: the controller's mixer and the plant's rotors ("+" is the
+  /// paper's; X through LayoutRotorMixer and x_layout).
+  quadctl::QuadrotorFrame layout = quadctl::QuadrotorFrame::kPlus;
+  /// What the simulated firmware takes from the controller (simulation/firmware_output.hpp).
+  quadctl::OutputMode output = quadctl::OutputMode::kRotorSpeeds;
+  /// K_ω of the simulated firmware's rate loop [1/s] (output kBodyRates).
+  double rate_gain = 40.0;
 };
 
 /// Result of a run: how it ended, its tracking metrics and the first controller error.
@@ -220,16 +227,19 @@ inline quadctl::GeometricConfig<double> make_config(const Scenario& sc, const Ru
 /// One closed-loop run of `controller` on `plant` along `trajectory` from `start` with the timing
 /// of `sc` and `faults`: the tracking metrics and the first controller error; one CSV row per
 /// period to `csv` when not null (with `csv_suffix` as an extra last column when not null).
+/// `frame` is the plant's rotor frame (the controller's mixer must be of the same frame).
 template <class Plant, class Controller, class Trajectory>
 RunOutcome fly(const Plant& plant, Controller& controller, const Trajectory& trajectory,
                const quadctl::EulerState<double>& start, const Scenario& sc,
                const quadctl::FaultConfig<double>& faults, std::FILE* csv = nullptr,
-               const char* csv_suffix = nullptr) {
+               const char* csv_suffix = nullptr,
+               quadctl::QuadrotorFrame frame = quadctl::QuadrotorFrame::kPlus) {
   typename Plant::State state = Plant::from_euler_state(start);
   quadctl::SimulationConfig<double> timing;
   timing.duration = sc.duration;
   timing.control_period = sc.dt;
   timing.substeps = sc.substeps;
+  timing.rotor_frame = frame;
   quadctl::TrackingMetrics<double> metrics(sc.duration);
   RunOutcome out;
   out.result =
@@ -251,13 +261,29 @@ RunOutcome fly(const Plant& plant, Controller& controller, const Trajectory& tra
   return out;
 }
 
+/// The controller for `layout`: the "+" mixer is built from the parameters, the layout mixer
+/// from the layout.
+template <class Controller, class Config>
+Controller make_controller(const quadctl::QuadrotorParameters<double>& params, const Config& config,
+                           const quadctl::RotorLayout<double, 4>& layout) {
+  if constexpr (std::is_same<typename Controller::MixerType,
+                             quadctl::LayoutRotorMixer<double>>::value) {
+    return Controller(params, config, layout);
+  } else {
+    return Controller(params, config);
+  }
+}
+
 template <class Controller, class Plant>
 RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
                     const char* csv_suffix) {
   const quadctl::QuadrotorParameters<double> params;
   using Config = std::decay_t<decltype(std::declval<Controller>().config())>;
   const Config config = make_config(sc, opt, static_cast<const Config*>(nullptr));
-  Controller controller(params, config);
+  const quadctl::RotorLayout<double, 4> layout = quadctl::quadrotor_layout(params, opt.layout);
+  Controller inner = make_controller<Controller>(params, config, layout);
+  quadctl::FirmwareOutputStage<Controller> controller(
+      inner, params, layout, opt.output, quadctl::Vector3<double>::Constant(opt.rate_gain));
   const Plant plant(plant_parameters(params, opt.faults));
   const auto circle = quadctl::AscendingCircle<double>::from_degrees(
       sc.degrees, sc.duration, sc.radius, sc.climb_rate, sc.yaw_rate);
@@ -265,7 +291,25 @@ RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
   quadctl::EulerState<double> start;
   start.position = quadctl::Vector3<double>(0.0, 1.0, 0.0);
   start.euler.x() = quadctl::deg_to_rad(opt.faults.initial_roll_deg);
-  return fly(plant, controller, circle, start, sc, make_faults(opt.faults), csv, csv_suffix);
+  return fly(plant, controller, circle, start, sc, make_faults(opt.faults), csv, csv_suffix,
+             opt.layout);
+}
+
+/// Runs `sc` with `opt` for one position/attitude pair on both mixers: "+" or the layout mixer.
+template <template <class, class> class ControllerOf>
+RunOutcome run_framed(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
+                      const char* csv_suffix) {
+  using quadctl::PaperModel;
+  using quadctl::RigidBodyModel;
+  using Plus = ControllerOf<double, quadctl::PlusRotorMixer<double>>;
+  using Layout = ControllerOf<double, quadctl::LayoutRotorMixer<double>>;
+  const bool paper = opt.model == ModelKind::kPaper;
+  if (opt.layout == quadctl::QuadrotorFrame::kPlus) {
+    return paper ? run_with<Plus, PaperModel<double>>(sc, opt, csv, csv_suffix)
+                 : run_with<Plus, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
+  }
+  return paper ? run_with<Layout, PaperModel<double>>(sc, opt, csv, csv_suffix)
+               : run_with<Layout, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
 }
 
 }  // namespace detail
@@ -274,28 +318,18 @@ RunOutcome run_with(const Scenario& sc, const RunOptions& opt, std::FILE* csv,
 /// (the header is the caller's), with `csv_suffix` as an extra last column when not null.
 inline RunOutcome run_scenario(const Scenario& sc, const RunOptions& opt, std::FILE* csv = nullptr,
                                const char* csv_suffix = nullptr) {
-  using quadctl::PaperModel;
-  using quadctl::RigidBodyModel;
-  using St = quadctl::StateTransformationController<double>;
-  using Saa = quadctl::SmallAnglePdController<double>;
-  using Geo = quadctl::GeometricController<double>;
-  using StSo3 = quadctl::StateTransformationSo3Controller<double>;
-  const bool paper = opt.model == ModelKind::kPaper;
   switch (opt.controller) {
     case ControllerKind::kStateTransformation:
-      return paper ? detail::run_with<St, PaperModel<double>>(sc, opt, csv, csv_suffix)
-                   : detail::run_with<St, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
+      return detail::run_framed<quadctl::StateTransformationController>(sc, opt, csv, csv_suffix);
     case ControllerKind::kSmallAnglePd:
-      return paper ? detail::run_with<Saa, PaperModel<double>>(sc, opt, csv, csv_suffix)
-                   : detail::run_with<Saa, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
+      return detail::run_framed<quadctl::SmallAnglePdController>(sc, opt, csv, csv_suffix);
     case ControllerKind::kStateTransformationSo3:
-      return paper ? detail::run_with<StSo3, PaperModel<double>>(sc, opt, csv, csv_suffix)
-                   : detail::run_with<StSo3, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
+      return detail::run_framed<quadctl::StateTransformationSo3Controller>(sc, opt, csv,
+                                                                           csv_suffix);
     case ControllerKind::kGeometric:
       break;
   }
-  return paper ? detail::run_with<Geo, PaperModel<double>>(sc, opt, csv, csv_suffix)
-               : detail::run_with<Geo, RigidBodyModel<double>>(sc, opt, csv, csv_suffix);
+  return detail::run_framed<quadctl::GeometricController>(sc, opt, csv, csv_suffix);
 }
 
 /// `v` as a JSON number (%.9g), or null when it is not finite (JSON has no inf or nan).
@@ -366,7 +400,9 @@ inline std::string summary_json(const Scenario& sc, const RunOptions& opt, const
          ", \"status\": \"" + quadctl::to_string(r.result.status) + "\", " +
          metrics_json_fields(r.summary) + ", \"preset\": \"" +
          (opt.flight_preset ? "flight" : "paper") +
-         "\", \"integral\": " + (opt.integral ? "true" : "false") +
+         "\", \"integral\": " + (opt.integral ? "true" : "false") + ", \"layout\": \"" +
+         quadctl::to_string(opt.layout) + "\", \"output\": \"" + quadctl::to_string(opt.output) +
+         "\", \"rate_gain\": " + json_number(opt.rate_gain) +
          ", \"faults\": " + faults_json(opt.faults) + "}";
 }
 

@@ -27,6 +27,7 @@
 #include "quadctl/vehicle/rotor_allocation.hpp"
 #include "quadctl/vehicle/rotor_layout.hpp"
 #include "quadctl/vehicle/rotor_map.hpp"
+#include "quadctl/vehicle/rotor_mixer.hpp"
 #include "quadctl/vehicle/thrust_curve.hpp"
 
 #include "quadctl/model/euler_drift.hpp"
@@ -63,6 +64,7 @@
 
 #include "quadctl/simulation/closed_loop.hpp"
 #include "quadctl/simulation/faults.hpp"
+#include "quadctl/simulation/firmware_output.hpp"
 #include "quadctl/simulation/tracking_metrics.hpp"
 
 #include "quadctl/paper/paper_model.hpp"

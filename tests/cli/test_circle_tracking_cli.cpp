@@ -231,6 +231,46 @@ TEST_F(CircleTrackingCli, FaultFlagsChangeTheRunAsExpected) {
   EXPECT_LT(b, 0.45);
 }
 
+// The X frame and the output modes from the command line (rigid body, circle2160): X tracks as
+// "+" does (0.111 mm both; bound 0.5 mm), the wrench through the firmware's mixer the same, the
+// rates through the rate loop K_ω = 40/s 3.59 mm (bound 6 mm) and worse at K_ω = 20/s (7.2 mm:
+// the loop's lag 1/K_ω), which shows the flag reaches the loop. The summary names them.
+TEST_F(CircleTrackingCli, XFrameAndEveryOutputModeFlyCircle2160) {
+  struct Case {
+    const char* args;
+    double bound;
+  };
+  const Case cases[] = {{"--layout x", 0.5e-3},
+                        {"--layout x --output wrench", 0.5e-3},
+                        {"--layout x --output rates", 6e-3},
+                        {"--layout plus --output rates --controller geometric", 6e-3},
+                        {"--layout x --output attitude", 6e-3},
+                        {"--layout x --output normalised-motors", 0.5e-3}};
+  for (const Case& c : cases) {
+    const RunResult r =
+        run(std::string("--model rigid-body ") + c.args + " --summary '" + path("s.json") + "'");
+    ASSERT_EQ(r.exit_code, 0) << c.args << ": " << r.err;
+    const std::string json = read_file(path("s.json"));
+    const double steady = json_number(json, "steady_rms_error_m");
+    EXPECT_LT(steady, c.bound) << c.args << ": " << json;
+    EXPECT_GT(steady, 1e-5) << c.args << ": " << json;
+  }
+  const RunResult x =
+      run("--model rigid-body --layout x --output rates --summary '" + path("x.json") + "'");
+  ASSERT_EQ(x.exit_code, 0) << x.err;
+  const std::string json = read_file(path("x.json"));
+  EXPECT_NE(json.find("\"layout\": \"x\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"output\": \"rates\""), std::string::npos) << json;
+  EXPECT_NE(x.out.find("x frame, output rates"), std::string::npos) << x.out;
+  const RunResult slow =
+      run("--model rigid-body --layout x --output rates --rate-gain 20 "
+          "--summary '" +
+          path("slow.json") + "'");
+  ASSERT_EQ(slow.exit_code, 0) << slow.err;
+  EXPECT_GT(json_number(read_file(path("slow.json")), "steady_rms_error_m"),
+            1.5 * json_number(json, "steady_rms_error_m"));
+}
+
 TEST_P(CircleTrackingBadUsage, ExitsTwoNamingTheFlagAndWritesNothing) {
   const BadInvocation& bad = GetParam();
   const std::string outputs =
@@ -298,6 +338,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInvocation{"--seed -1", "--seed"},
         BadInvocation{"--seed 18446744073709551616", "--seed"},
         BadInvocation{"--seed 1e3", "--seed"}, BadInvocation{"--initial-tilt 90", "--initial-tilt"},
+        BadInvocation{"--layout h", "--layout"}, BadInvocation{"--layout", "--layout"},
+        BadInvocation{"--output thrust", "--output"}, BadInvocation{"--rate-gain 0", "--rate-gain"},
+        BadInvocation{"--rate-gain 1001", "--rate-gain"},
+        BadInvocation{"--rate-gain nan", "--rate-gain"},
         BadInvocation{"--initial-tilt -95", "--initial-tilt"}),
     [](const ::testing::TestParamInfo<BadInvocation>& param) {
       return "case" + std::to_string(param.index);

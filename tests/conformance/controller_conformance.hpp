@@ -12,7 +12,9 @@
 // declares a Config type, else `ControllerConfig<S>{}` (the cascades'). A controller built
 // otherwise instantiates the suite with its own case type (QUADCTL_CONTROLLER_CONFORMANCE_CASE),
 // a struct with `Controller`, `Scalar`, `static Controller make(const QuadrotorParameters<S>&)`
-// and `static double steady_rms_bound()`.
+// and `static double steady_rms_bound()`, and optionally `static quadctl::QuadrotorFrame
+// rotor_frame()` (the plant's frame in the closed-loop check; "+" when absent: a controller
+// with an X mixer flies an X plant).
 //
 // Checks, each with its independent figure:
 // - Contract: is_controller<C, S> (compile time); the default configuration validates; the
@@ -105,6 +107,19 @@ struct ControllerCase {
 };
 
 namespace controller_detail {
+
+template <class Case>
+using rotor_frame_t = decltype(Case::rotor_frame());
+
+/// The plant's rotor frame for a case: Case::rotor_frame() when declared, else "+".
+template <class Case>
+quadctl::QuadrotorFrame rotor_frame_of() {
+  if constexpr (quadctl::detail::is_detected<rotor_frame_t, Case>::value) {
+    return Case::rotor_frame();
+  } else {
+    return quadctl::QuadrotorFrame::kPlus;
+  }
+}
 
 template <class S>
 using Vec3 = Eigen::Matrix<S, 3, 1>;
@@ -612,6 +627,7 @@ TYPED_TEST_P(ControllerConformance, TracksAShortCircleOnTheRigidBody) {
   quadctl::SimulationConfig<S> timing;
   timing.duration = S(20);
   timing.control_period = c.control_period();
+  timing.rotor_frame = controller_detail::rotor_frame_of<TypeParam>();
   quadctl::TrackingMetrics<S> metrics(timing.duration);
   bool outputs_sane = true;
   const auto result = quadctl::simulate(plant, c, circle, state, timing, [&](const auto& s) {

@@ -16,6 +16,8 @@
 // feed-forward dropped 76–119 mm; position gains 1e-6 (k3 = k4, k_p = k_d; they must stay
 // positive to validate) 0.45 m (state transformation, the backstepping's −e3 term remains)
 // to 9.7 m; and, by configuration, the naive zero reference-angle derivatives (kNone) 7.9 mm.
+// On the X frame (LayoutRotorMixer with x_layout, flown on an X plant) the figures are those of
+// the "+" to rounding: the wrench is the same, only the rotors that give it differ.
 
 #include "conformance/controller_conformance.hpp"
 #include "conformance/plant_conformance.hpp"
@@ -29,6 +31,8 @@
 #include <quadctl/trajectory/ascending_circle.hpp>
 #include <quadctl/trajectory/hover.hpp>
 #include <quadctl/trajectory/lissajous.hpp>
+#include <quadctl/vehicle/rotor_layout.hpp>
+#include <quadctl/vehicle/rotor_mixer.hpp>
 
 namespace {
 
@@ -73,6 +77,27 @@ using StSo3Controllerf = quadctl::StateTransformationSo3Controller<float>;
 using GeometricControllerd = quadctl::GeometricController<double>;
 using GeometricControllerf = quadctl::GeometricController<float>;
 
+/// A controller of the X frame: its mixer built from x_layout, its closed loop flown on an X
+/// plant (SimulationConfig::rotor_frame).
+template <class C, class S>
+struct XFrameCase {
+  using Controller = C;
+  using Scalar = S;
+  static C make(const quadctl::QuadrotorParameters<S>& p) {
+    return C(p, typename C::Config{}, quadctl::x_layout(p));
+  }
+  static double steady_rms_bound() { return 1e-5; }
+  static quadctl::QuadrotorFrame rotor_frame() { return quadctl::QuadrotorFrame::kX; }
+};
+using StXCased =
+    XFrameCase<quadctl::StateTransformationController<double, quadctl::LayoutRotorMixer<double>>,
+               double>;
+using StXCasef =
+    XFrameCase<quadctl::StateTransformationController<float, quadctl::LayoutRotorMixer<float>>,
+               float>;
+using GeometricXCased =
+    XFrameCase<quadctl::GeometricController<double, quadctl::LayoutRotorMixer<double>>, double>;
+
 }  // namespace
 
 QUADCTL_CONTROLLER_CONFORMANCE(StateTransformationDouble, StControllerd, 1e-5);
@@ -83,6 +108,9 @@ QUADCTL_CONTROLLER_CONFORMANCE(StateTransformationSo3Double, StSo3Controllerd, 1
 QUADCTL_CONTROLLER_CONFORMANCE(StateTransformationSo3Float, StSo3Controllerf, 1e-5);
 QUADCTL_CONTROLLER_CONFORMANCE(GeometricDouble, GeometricControllerd, 1e-5);
 QUADCTL_CONTROLLER_CONFORMANCE(GeometricFloat, GeometricControllerf, 1e-5);
+QUADCTL_CONTROLLER_CONFORMANCE_CASE(StateTransformationXFrameDouble, StXCased);
+QUADCTL_CONTROLLER_CONFORMANCE_CASE(StateTransformationXFrameFloat, StXCasef);
+QUADCTL_CONTROLLER_CONFORMANCE_CASE(GeometricXFrameDouble, GeometricXCased);
 
 QUADCTL_PLANT_CONFORMANCE(RigidBodyDouble, quadctl::RigidBodyModel<double>);
 QUADCTL_PLANT_CONFORMANCE(RigidBodyFloat, quadctl::RigidBodyModel<float>);

@@ -6,9 +6,9 @@
 // rejected (wrong kind, wrong scalar, a member that is not noexcept).
 //
 // Sizes and parameters: the ones the library uses. CascadeController with each (position law,
-// attitude law) pair; CommandFilter with N = 2 (the cascade's roll and pitch) and N = 3;
-// SimulationSample and TrackingMetrics::add for both plants' states; BacksteppingTerms and
-// ValueRateAccel for the scalar and the 2-vector (and 3-vector) loops.
+// attitude law) pair, and with the layout mixer; CommandFilter with N = 2 (the cascade's roll and
+// pitch) and N = 3; SimulationSample and TrackingMetrics::add for both plants' states;
+// BacksteppingTerms and ValueRateAccel for the scalar and the 2-vector (and 3-vector) loops.
 //
 // An explicit instantiation definition may appear only once in a program ([temp.spec]/5): this
 // file is the one place; other test files must not add their own.
@@ -24,6 +24,13 @@
 // vehicle/rotor_allocation.hpp
 template class quadctl::GeometricController<float>;
 template class quadctl::GeometricController<double>;
+template class quadctl::GeometricController<float, quadctl::LayoutRotorMixer<float>>;
+template class quadctl::GeometricController<double, quadctl::LayoutRotorMixer<double>>;
+// vehicle/rotor_mixer.hpp
+template class quadctl::PlusRotorMixer<float>;
+template class quadctl::PlusRotorMixer<double>;
+template class quadctl::LayoutRotorMixer<float>;
+template class quadctl::LayoutRotorMixer<double>;
 template struct quadctl::GeometricConfig<float>;
 template struct quadctl::GeometricConfig<double>;
 template struct quadctl::GeometricGains<float>;
@@ -206,6 +213,16 @@ template class quadctl::CascadeController<float, quadctl::SmallAngleLaw,
                                           quadctl::GeometricSo3Attitude>;
 template class quadctl::CascadeController<double, quadctl::SmallAngleLaw,
                                           quadctl::GeometricSo3Attitude>;
+// The layout mixer (X frames), with each position law.
+template class quadctl::CascadeController<float, quadctl::StateTransformationLaw,
+                                          quadctl::EulerBacksteppingAttitude,
+                                          quadctl::LayoutRotorMixer<float>>;
+template class quadctl::CascadeController<double, quadctl::StateTransformationLaw,
+                                          quadctl::EulerBacksteppingAttitude,
+                                          quadctl::LayoutRotorMixer<double>>;
+template class quadctl::CascadeController<double, quadctl::SmallAngleLaw,
+                                          quadctl::EulerBacksteppingAttitude,
+                                          quadctl::LayoutRotorMixer<double>>;
 
 // ---------------------------------------------------------------------------------------------
 // simulation
@@ -283,6 +300,11 @@ constexpr bool every_implementation_conforms() {
              quadctl::CascadeController<S, quadctl::SmallAngleLaw, quadctl::GeometricSo3Attitude>,
              S>::value &&
          is_controller<quadctl::GeometricController<S>, S>::value &&
+         is_controller<quadctl::GeometricController<S, quadctl::LayoutRotorMixer<S>>, S>::value &&
+         is_controller<quadctl::StateTransformationController<S, quadctl::LayoutRotorMixer<S>>,
+                       S>::value &&
+         quadctl::is_rotor_mixer<quadctl::PlusRotorMixer<S>, S>::value &&
+         quadctl::is_rotor_mixer<quadctl::LayoutRotorMixer<S>, S>::value &&
          is_plant<quadctl::RigidBodyModel<S>, S>::value &&
          is_plant<quadctl::PaperModel<S>, S>::value &&
          is_trajectory<quadctl::AscendingCircle<S>, S>::value &&

@@ -7,16 +7,22 @@
 //   the reference the setpoint is the reference attitude's own body rate, R_dᵀ Ṙ_d by central
 //   differences of Eigen AngleAxis rotations; the geometric form equals the Euler form's first
 //   order near the reference;
-// - attitude setpoint: the quaternion is Eigen's Rz Ry Rx.
+// - attitude setpoint: the quaternion is Eigen's Rz Ry Rx;
+// - the firmware stage of simulation/firmware_output.hpp against the rate-mode adapter written
+//   here (its rate loop and the closed-form "+" map): the same flight to rounding; then every
+//   output mode on both frames flies circle2160.
 #include <gtest/gtest.h>
 
 #include "unit/test_support.hpp"
 
 #include <quadctl/control/cascade_controller.hpp>
+#include <quadctl/control/geometric_controller.hpp>
 #include <quadctl/control/output/setpoints.hpp>
 #include <quadctl/model/rigid_body_model.hpp>
 #include <quadctl/paper/scenarios.hpp>
+#include <quadctl/paper/small_angle_law.hpp>
 #include <quadctl/simulation/closed_loop.hpp>
+#include <quadctl/simulation/firmware_output.hpp>
 #include <quadctl/simulation/tracking_metrics.hpp>
 #include <quadctl/vehicle/thrust_curve.hpp>
 
@@ -257,6 +263,150 @@ TEST(RateModeClosedLoop, TracksCircle2160ThroughAFirmwareRateLoop) {
   std::printf("rate mode, circle2160 steady RMS: %.3f mm\n",
               metrics.summary().steady_rms_error_m * 1e3);
   EXPECT_LT(metrics.summary().steady_rms_error_m, 6e-3);
+}
+
+// The library's firmware stage in rate mode is the adapter above with another mixer (the
+// allocator instead of the closed form, equal to rounding): the same flight, steady RMS equal to
+// 0.1 %.
+TEST(FirmwareOutputStage, RateModeEqualsTheHandWrittenAdapter) {
+  const quadctl::QuadrotorParametersd p;
+  quadctl::ControllerConfigd c;
+  c.torque_mapping = quadctl::TorqueMapping::kRigidBody;
+  const quadctl::RigidBodyModeld plant(p);
+  const auto scenario = quadctl::circle2160<double>();
+  const auto fly = [&](auto& controller) {
+    auto state = quadctl::to_rigid_body_state(scenario.start);
+    quadctl::TrackingMetrics<double> metrics(scenario.duration);
+    const auto r = quadctl::simulate(plant, controller, scenario.trajectory, state,
+                                     quadctl::SimulationConfig<double>{}, [&](const auto& smp) {
+                                       metrics.add(smp);
+                                       return true;
+                                     });
+    EXPECT_EQ(r.status, quadctl::SimulationStatus::kCompleted);
+    return metrics.summary().steady_rms_error_m;
+  };
+  RateModeFlight reference(p, c, 40.0);
+  quadctl::FirmwareOutputStage<quadctl::StateTransformationControllerd> stage(
+      quadctl::StateTransformationControllerd(p, c), p, quadctl::plus_layout(p),
+      quadctl::OutputMode::kBodyRates, Vector3<double>::Constant(40.0));
+  static_assert(quadctl::is_controller<decltype(stage), double>::value, "a Controller");
+  const double a = fly(reference);
+  const double b = fly(stage);
+  EXPECT_NEAR(b, a, 1e-3 * a);
+  // A bad rate gain is an invalid configuration.
+  quadctl::FirmwareOutputStage<quadctl::StateTransformationControllerd> bad(
+      quadctl::StateTransformationControllerd(p, c), p, quadctl::plus_layout(p),
+      quadctl::OutputMode::kBodyRates, Vector3<double>(40.0, 0.0, 40.0));
+  EXPECT_FALSE(bad.validation().ok);
+  quadctl::ControlOutputd out;
+  EXPECT_TRUE(bad.step(scenario.start, scenario.trajectory.sample(0.0), out)
+                  .has(quadctl::StatusFlag::kInvalidConfiguration));
+  EXPECT_EQ(out.rotor_speed, Vector4<double>::Zero());
+}
+
+template <class C>
+double fly_mode(const C& controller, quadctl::QuadrotorFrame frame, quadctl::OutputMode mode,
+                quadctl::SimulationStatus& status) {
+  const quadctl::QuadrotorParametersd p;
+  const quadctl::RigidBodyModeld plant(p);
+  const auto scenario = quadctl::circle2160<double>();
+  quadctl::FirmwareOutputStage<C> stage(controller, p, quadctl::quadrotor_layout(p, frame), mode,
+                                        Vector3<double>::Constant(40.0));
+  auto state = quadctl::to_rigid_body_state(scenario.start);
+  quadctl::SimulationConfig<double> timing;
+  timing.rotor_frame = frame;
+  quadctl::TrackingMetrics<double> metrics(scenario.duration);
+  status = quadctl::simulate(plant, stage, scenario.trajectory, state, timing, [&](const auto& s) {
+             metrics.add(s);
+             return true;
+           }).status;
+  return metrics.summary().steady_rms_error_m;
+}
+
+// Every output mode flies circle2160 on both frames (rigid body, 100 Hz, rate loop K_ω = 40/s).
+// Measured (printed), the same on both frames: rotor speeds, wrench and normalised motor
+// commands 0.111 mm (state transformation) and 0.130 mm (geometric); rates 3.59 mm and 3.93 mm,
+// attitude 3.59 mm and 3.93 mm (the rate loop's lag 1/K_ω, see the test above; the geometric's
+// with K = k_Ω/2: K = k_R/k_Ω instead gave 8.4 mm). Bounds: 0.5 mm without a rate loop, 6 mm with.
+TEST(FirmwareOutputStage, EveryOutputModeFliesCircle2160OnBothFrames) {
+  const quadctl::QuadrotorParametersd p;
+  quadctl::ControllerConfigd c;
+  c.torque_mapping = quadctl::TorqueMapping::kRigidBody;
+  using StX = quadctl::StateTransformationController<double, quadctl::LayoutRotorMixer<double>>;
+  using GeoX = quadctl::GeometricController<double, quadctl::LayoutRotorMixer<double>>;
+  for (const quadctl::QuadrotorFrame frame :
+       {quadctl::QuadrotorFrame::kPlus, quadctl::QuadrotorFrame::kX}) {
+    const quadctl::RotorLayout<double, 4> layout = quadctl::quadrotor_layout(p, frame);
+    for (const quadctl::OutputMode mode :
+         {quadctl::OutputMode::kRotorSpeeds, quadctl::OutputMode::kWrench,
+          quadctl::OutputMode::kBodyRates, quadctl::OutputMode::kAttitude,
+          quadctl::OutputMode::kNormalisedMotors}) {
+      const bool rate_loop =
+          mode == quadctl::OutputMode::kBodyRates || mode == quadctl::OutputMode::kAttitude;
+      const double bound = rate_loop ? 6e-3 : 0.5e-3;
+      quadctl::SimulationStatus st{};
+      quadctl::SimulationStatus geo{};
+      const double e_st = fly_mode(StX(p, c, layout), frame, mode, st);
+      const double e_geo = fly_mode(GeoX(p, quadctl::GeometricConfigd{}, layout), frame, mode, geo);
+      std::printf("circle2160, %s frame, output %s: st-backstepping %.4f mm, geometric %.4f mm\n",
+                  quadctl::to_string(frame), quadctl::to_string(mode), e_st * 1e3, e_geo * 1e3);
+      EXPECT_EQ(st, quadctl::SimulationStatus::kCompleted);
+      EXPECT_EQ(geo, quadctl::SimulationStatus::kCompleted);
+      EXPECT_LT(e_st, bound) << quadctl::to_string(frame) << " " << quadctl::to_string(mode);
+      EXPECT_LT(e_geo, bound) << quadctl::to_string(frame) << " " << quadctl::to_string(mode);
+    }
+  }
+}
+
+// Normalised motor commands with battery compensation in the loop: at 14.8 V of a 16.8 V
+// reference the commands are larger (by (16.8/14.8)² in thrust) and the rotors give the same
+// thrust, so the flight is the rotor-speed flight to rounding; at 9 V the largest thrust is
+// (9/16.8)² = 29 % of the full battery's, below hover: the commands clamp, the stage reports it,
+// and the vehicle cannot track.
+TEST(FirmwareOutputStage, BatteryCompensatedMotorCommandsFlyAndALowBatteryIsReported) {
+  const quadctl::QuadrotorParametersd p;
+  quadctl::ControllerConfigd c;
+  c.torque_mapping = quadctl::TorqueMapping::kRigidBody;
+  using St = quadctl::StateTransformationControllerd;
+  const quadctl::RigidBodyModeld plant(p);
+  const auto scenario = quadctl::circle2160<double>();
+  quadctl::ThrustCurve<double> curve = quadctl::ThrustCurve<double>::for_parameters(p);
+  curve.thrust_model_factor = 0.6;
+  curve.reference_voltage = 16.8;
+  const auto fly = [&](quadctl::OutputMode mode, double volts, long long& saturated) {
+    quadctl::FirmwareOutputStage<St> stage(St(p, c), p, quadctl::plus_layout(p), mode,
+                                           Vector3<double>::Constant(40.0), curve, volts);
+    auto state = quadctl::to_rigid_body_state(scenario.start);
+    quadctl::TrackingMetrics<double> metrics(scenario.duration);
+    saturated = 0;
+    quadctl::simulate(plant, stage, scenario.trajectory, state, quadctl::SimulationConfig<double>{},
+                      [&](const auto& smp) {
+                        metrics.add(smp);
+                        if (smp.control->status.has(quadctl::StatusFlag::kThrustSaturated))
+                          ++saturated;
+                        return true;
+                      });
+    return metrics.summary().steady_rms_error_m;
+  };
+  long long sat_speeds = 0;
+  long long sat_full = 0;
+  long long sat_low = 0;
+  const double speeds = fly(quadctl::OutputMode::kRotorSpeeds, 14.8, sat_speeds);
+  const double full = fly(quadctl::OutputMode::kNormalisedMotors, 14.8, sat_full);
+  const double low = fly(quadctl::OutputMode::kNormalisedMotors, 9.0, sat_low);
+  std::printf(
+      "normalised motors: 14.8 V %.4f mm (rotor speeds %.4f mm), 9 V %.1f mm with %lld "
+      "saturated steps\n",
+      full * 1e3, speeds * 1e3, low * 1e3, sat_low);
+  EXPECT_NEAR(full, speeds, 1e-3 * speeds);
+  EXPECT_EQ(sat_full, sat_speeds);
+  EXPECT_GT(sat_low, 100);
+  EXPECT_TRUE(!(low < 10 * speeds)) << "a battery below hover cannot track";
+  quadctl::FirmwareOutputStage<St> no_battery(St(p, c), p, quadctl::plus_layout(p),
+                                              quadctl::OutputMode::kNormalisedMotors,
+                                              Vector3<double>::Constant(40.0), curve, 0.0);
+  EXPECT_FALSE(no_battery.validation().ok);
+  EXPECT_STREQ(no_battery.validation().field, "battery_voltage");
 }
 
 }  // namespace

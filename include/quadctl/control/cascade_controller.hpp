@@ -8,10 +8,13 @@
 ///   and their rates; z up) and a TrajectorySample. A rigid-body state is converted first
 ///   (to_euler_state).
 /// - Output: (u1, u2, u3, u4) [N, N m] as the rotors will really give them, rotor speeds
-///   [rad/s], and diagnostics. Every output is finite, always.
+///   [rad/s] in the mixer's layout ("+" by default; any quadrotor layout with LayoutRotorMixer,
+///   vehicle/rotor_mixer.hpp), and diagnostics. Every output is finite, always.
+/// - Ωr of the gyroscopic terms: the last step's commanded rotor speeds, or measured ones given
+///   by set_measured_rotor_speed() before the step.
 /// - Order of one step: altitude (eqs. (7)–(11), (14)) → yaw (eqs. (32), (34)) → position law
 ///   and reference roll/pitch (eqs. (15)–(25); or the SAA of paper/small_angle_law.hpp) →
-///   attitude law (eqs. (26)–(34) with a torque mapping; or geometric SO(3)) → rotor map.
+///   attitude law (eqs. (26)–(34) with a torque mapping; or geometric SO(3)) → mixer.
 /// - Disturbance estimation (ControllerConfig::estimation, off by default; the flight preset
 ///   ControllerConfig::for_flight() turns it on): the translational estimate (d̂, θ̂) of
 ///   control/estimation/force_estimator.hpp enters the altitude and position loops as
@@ -41,16 +44,19 @@
 #include "quadctl/geometry/rotation.hpp"
 #include "quadctl/trajectory/trajectory_sample.hpp"
 #include "quadctl/vehicle/rotor_map.hpp"
+#include "quadctl/vehicle/rotor_mixer.hpp"
 
 #include <algorithm>
 
 namespace quadctl {
 
-/// Cascade controller for a position law (StateTransformationLaw; the paper's SmallAngleLaw) and
-/// an attitude law (EulerBacksteppingAttitude, the paper's; GeometricSo3Attitude).
+/// Cascade controller for a position law (StateTransformationLaw; the paper's SmallAngleLaw), an
+/// attitude law (EulerBacksteppingAttitude, the paper's; GeometricSo3Attitude) and a mixer
+/// (PlusRotorMixer, the paper's "+"; LayoutRotorMixer for an X or any quadrotor layout).
 /// Holds only fixed-size state (the command filter, the last Ωr and the disturbance estimates);
 /// no allocation.
-template <class Scalar, class PositionLaw, class AttitudeLaw = EulerBacksteppingAttitude>
+template <class Scalar, class PositionLaw, class AttitudeLaw = EulerBacksteppingAttitude,
+          class Mixer = PlusRotorMixer<Scalar>>
 class CascadeController {
   static_assert(
       is_position_law<PositionLaw, Scalar>::value,
@@ -58,25 +64,48 @@ class CascadeController {
   static_assert(
       is_attitude_law<AttitudeLaw, Scalar>::value,
       "AttitudeLaw does not fulfil the AttitudeLaw contract (control/controller_concepts.hpp)");
+  static_assert(is_rotor_mixer<Mixer, Scalar>::value,
+                "Mixer does not fulfil the mixer contract (vehicle/rotor_mixer.hpp)");
 
  public:
   using Output = ControlOutput<Scalar>;
   using Config = ControllerConfig<Scalar>;
   using PositionLawType = PositionLaw;
   using AttitudeLawType = AttitudeLaw;
+  using MixerType = Mixer;
 
+  /// With a mixer built from the parameters alone (PlusRotorMixer).
+  template <class M = Mixer,
+            std::enable_if_t<std::is_constructible<M, const QuadrotorParameters<Scalar>&>::value,
+                             int> = 0>
   CascadeController(const QuadrotorParameters<Scalar>& params,
                     const ControllerConfig<Scalar>& config) noexcept
+      : CascadeController(params, config, Mixer(params)) {}
+
+  /// With a mixer built from the parameters and a rotor layout (LayoutRotorMixer; e.g.
+  /// x_layout(params) for an X frame).
+  template <class M = Mixer,
+            std::enable_if_t<std::is_constructible<M, const QuadrotorParameters<Scalar>&,
+                                                   const RotorLayout<Scalar, 4>&>::value,
+                             int> = 0>
+  CascadeController(const QuadrotorParameters<Scalar>& params,
+                    const ControllerConfig<Scalar>& config,
+                    const RotorLayout<Scalar, 4>& layout) noexcept
+      : CascadeController(params, config, Mixer(params, layout)) {}
+
+  /// With a mixer built by the caller.
+  CascadeController(const QuadrotorParameters<Scalar>& params,
+                    const ControllerConfig<Scalar>& config, const Mixer& mixer) noexcept
       : params_(params),
         config_(config),
         params_check_(validate(params)),
         config_check_(validate_for(params, config)),
+        mixer_(mixer),
         filter_(is_positive_finite(config.filter_natural_frequency)
                     ? config.filter_natural_frequency
                     : Scalar(1),
                 is_positive_finite(config.control_period) ? config.control_period : Scalar(1)),
         attitude_constants_(params, config),
-        rotor_coeff_(params),
         inv_mass_(Scalar(1) / params.mass),
         tan_max_tilt_(std::tan(config.limits.max_reference_tilt)),
         max_thrust_(params.max_thrust()),
@@ -89,11 +118,15 @@ class CascadeController {
             is_positive_finite(config.control_period) ? config.control_period : Scalar(1)),
         estimating_(config.estimation.enabled()) {}
 
-  /// Result of validating the parameters, then the configuration. A step with an invalid
-  /// one returns kInvalidConfiguration and zero rotor speeds.
+  /// Result of validating the parameters, then the configuration, then the mixer. A step with
+  /// an invalid one returns kInvalidConfiguration and zero rotor speeds.
   Validation validation() const noexcept {
-    return params_check_.ok ? config_check_ : params_check_;
+    if (!params_check_.ok) return params_check_;
+    if (!config_check_.ok) return config_check_;
+    return mixer_.validation();
   }
+  /// The rotor stage (vehicle/rotor_mixer.hpp).
+  const Mixer& mixer() const noexcept { return mixer_; }
   const QuadrotorParameters<Scalar>& parameters() const noexcept { return params_; }
   const ControllerConfig<Scalar>& config() const noexcept { return config_; }
   /// The one cycle time of this controller [s]: step() must be called at this period
@@ -110,6 +143,15 @@ class CascadeController {
   /// The attitude-level estimate δ̂ or κ̂ (control/estimation/angular_disturbance_observer.hpp).
   const AngularDisturbanceObserver<Scalar>& angular_observer() const noexcept {
     return angular_observer_;
+  }
+
+  /// Rotor speeds measured by the ESCs [rad/s], in the mixer's layout: the next step's Ωr (the
+  /// gyroscopic terms) comes from them instead of from the last command; the step after uses its
+  /// predecessor's command again unless new measurements are given. Non-finite or negative
+  /// speeds are ignored: the result then has kNonFiniteState (or kInvalidConfiguration for
+  /// negative ones) and the last command stays in use.
+  Status set_measured_rotor_speed(const Vector4<Scalar>& measured) noexcept {
+    return detail::measured_residual_speed(mixer_, params_, measured, last_omega_r_);
   }
 
   /// Forgets the command filter, the last rotor speeds and the disturbance estimates (call before
@@ -132,8 +174,8 @@ class CascadeController {
   Status step(const EulerState<Scalar>& x, const TrajectorySample<Scalar>& ref,
               Output& out) noexcept {
     const Status status = detail::guarded_step(
-        params_check_.ok && config_check_.ok, x.is_finite(), ref.is_finite(), params_, rotor_coeff_,
-        out, [&]() noexcept { compute(x, ref, out); },
+        params_check_.ok && config_check_.ok && mixer_ok_, x.is_finite(), ref.is_finite(), params_,
+        mixer_, out, [&]() noexcept { compute(x, ref, out); },
         [this]() noexcept {
           // A non-finite intermediate must not poison the command filter for the next steps:
           // it then restarts at rest on the next valid reference.
@@ -287,8 +329,7 @@ class CascadeController {
     }
 
     out.requested_input = Vector4<Scalar>(u1, att.torque.x(), att.torque.y(), att.torque.z());
-    const RotorCommand<Scalar> rotors =
-        detail::input_to_rotor_speeds(params_, rotor_coeff_, out.requested_input);
+    const RotorCommand<Scalar> rotors = mixer_.mix(params_, out.requested_input);
     out.status.merge(rotors.status);
     out.achieved_input = rotors.achieved.u;
     out.rotor_speed = rotors.speed;
@@ -345,10 +386,11 @@ class CascadeController {
   ControllerConfig<Scalar> config_;
   Validation params_check_;
   Validation config_check_;
+  Mixer mixer_;
+  bool mixer_ok_ = mixer_.validation().ok;
   CommandFilter<Scalar, 2> filter_;
   // Per-configuration constants hoisted out of the per-step path (no division, no tan).
   typename AttitudeLaw::template Constants<Scalar> attitude_constants_;
-  detail::RotorMapCoefficients<Scalar> rotor_coeff_;
   Scalar inv_mass_;      ///< 1/m [1/kg]
   Scalar tan_max_tilt_;  ///< tan(limits.max_reference_tilt)
   Scalar max_thrust_;    ///< 4 b Ω_max² [N]
@@ -361,13 +403,16 @@ class CascadeController {
 };
 
 /// The paper's controller: backstepping with the exact state transformation, Euler backstepping
-/// attitude.
-template <class Scalar>
-using StateTransformationController = CascadeController<Scalar, StateTransformationLaw>;
+/// attitude; the "+" rotor map unless another mixer is given (for an X frame:
+/// `StateTransformationController<double, LayoutRotorMixer<double>>`, constructed with
+/// `(params, config, x_layout(params))`).
+template <class Scalar, class Mixer = PlusRotorMixer<Scalar>>
+using StateTransformationController =
+    CascadeController<Scalar, StateTransformationLaw, EulerBacksteppingAttitude, Mixer>;
 /// The state transformation's position law with the geometric SO(3) attitude law.
-template <class Scalar>
+template <class Scalar, class Mixer = PlusRotorMixer<Scalar>>
 using StateTransformationSo3Controller =
-    CascadeController<Scalar, StateTransformationLaw, GeometricSo3Attitude>;
+    CascadeController<Scalar, StateTransformationLaw, GeometricSo3Attitude, Mixer>;
 
 using StateTransformationControllerd = StateTransformationController<double>;
 using StateTransformationControllerf = StateTransformationController<float>;

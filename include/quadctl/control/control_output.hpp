@@ -86,13 +86,13 @@ using ControlOutputf = ControlOutput<float>;
 namespace detail {
 
 /// The documented fallback after an error flag: level hover thrust m g, zero torques, the
-/// hover rotor speeds (within the limits), zero commanded acceleration. The status is kept.
-template <class Scalar>
-Status write_hover_fallback(const QuadrotorParameters<Scalar>& params,
-                            const RotorMapCoefficients<Scalar>& rotor_coeff,
+/// hover rotor speeds of the controller's mixer (within the limits), zero commanded
+/// acceleration. The status is kept.
+template <class Scalar, class Mixer>
+Status write_hover_fallback(const QuadrotorParameters<Scalar>& params, const Mixer& mixer,
                             ControlOutput<Scalar>& out) noexcept {
   const Vector4<Scalar> hover(params.mass * params.gravity, Scalar(0), Scalar(0), Scalar(0));
-  const RotorCommand<Scalar> rotors = input_to_rotor_speeds(params, rotor_coeff, hover);
+  const RotorCommand<Scalar> rotors = mixer.mix(params, hover);
   out.requested_input = hover;
   out.achieved_input = rotors.achieved.u;
   out.rotor_speed = rotors.speed;
@@ -108,11 +108,11 @@ Status write_hover_fallback(const QuadrotorParameters<Scalar>& params,
 /// field of `out` (only the status is reset: no zero-fill in the per-step path), and a
 /// non-finite result gives the fallback with kNonFiniteCommand, after `on_non_finite()` has let
 /// the controller clear any internal state the result may have poisoned.
-template <class Scalar, class Compute, class OnNonFinite>
+template <class Scalar, class Mixer, class Compute, class OnNonFinite>
 Status guarded_step(bool configuration_valid, bool state_finite, bool reference_finite,
-                    const QuadrotorParameters<Scalar>& params,
-                    const RotorMapCoefficients<Scalar>& rotor_coeff, ControlOutput<Scalar>& out,
-                    Compute&& compute, OnNonFinite&& on_non_finite) noexcept {
+                    const QuadrotorParameters<Scalar>& params, const Mixer& mixer,
+                    ControlOutput<Scalar>& out, Compute&& compute,
+                    OnNonFinite&& on_non_finite) noexcept {
   if (!configuration_valid) {
     out = ControlOutput<Scalar>{};
     out.status.set(StatusFlag::kInvalidConfiguration);
@@ -122,7 +122,7 @@ Status guarded_step(bool configuration_valid, bool state_finite, bool reference_
     out = ControlOutput<Scalar>{};
     if (!state_finite) out.status.set(StatusFlag::kNonFiniteState);
     if (!reference_finite) out.status.set(StatusFlag::kNonFiniteReference);
-    return write_hover_fallback(params, rotor_coeff, out);
+    return write_hover_fallback(params, mixer, out);
   }
   out.status = Status{};
   compute();
@@ -132,7 +132,7 @@ Status guarded_step(bool configuration_valid, bool state_finite, bool reference_
     out = ControlOutput<Scalar>{};
     out.status = kept;
     out.status.set(StatusFlag::kNonFiniteCommand);
-    return write_hover_fallback(params, rotor_coeff, out);
+    return write_hover_fallback(params, mixer, out);
   }
   return out.status;
 }

@@ -30,7 +30,8 @@
 ///    M = −k_R e_R − k_Ω e_Ω + ω × (J ω + J_r Ω_r e_z) − J (ω̂ Rᵀ R_d Ω_d − Rᵀ R_d Ω̇_d)
 ///    (Lee et al. 2010, with the rotors' gyroscopic momentum J_r Ω_r e_z of eq. (2); Ω_r is the
 ///    previous step's). On the rigid body this gives J ė_Ω = −k_R e_R − k_Ω e_Ω exactly.
-/// 5. u1 = F_des · R e_z (Lee et al. 2010); then the rotor map (input_to_rotor_speeds).
+/// 5. u1 = F_des · R e_z (Lee et al. 2010); then the mixer (vehicle/rotor_mixer.hpp: the "+"
+///    rotor map by default, LayoutRotorMixer for an X or any quadrotor layout).
 ///
 /// Default gains, matched to the cascade's poles (derivation at GeometricGains).
 #pragma once
@@ -48,6 +49,7 @@
 #include "quadctl/trajectory/trajectory_sample.hpp"
 #include "quadctl/vehicle/parameters.hpp"
 #include "quadctl/vehicle/rotor_map.hpp"
+#include "quadctl/vehicle/rotor_mixer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -143,19 +145,42 @@ Validation validate_for(const QuadrotorParameters<Scalar>& p,
 }
 
 /// Geometric SE(3) tracking controller (see the file comment for the law and its frames).
-/// Holds only fixed-size state (the hoisted gains and the last Ωr); no allocation.
-template <class Scalar>
+/// Holds only fixed-size state (the hoisted gains and the last Ωr); no allocation. `Mixer` is
+/// the rotor stage (vehicle/rotor_mixer.hpp).
+template <class Scalar, class Mixer = PlusRotorMixer<Scalar>>
 class GeometricController {
+  static_assert(is_rotor_mixer<Mixer, Scalar>::value,
+                "Mixer does not fulfil the mixer contract (vehicle/rotor_mixer.hpp)");
+
  public:
   using Output = ControlOutput<Scalar>;
   using Config = GeometricConfig<Scalar>;
+  using MixerType = Mixer;
 
+  /// With a mixer built from the parameters alone (PlusRotorMixer).
+  template <class M = Mixer,
+            std::enable_if_t<std::is_constructible<M, const QuadrotorParameters<Scalar>&>::value,
+                             int> = 0>
   GeometricController(const QuadrotorParameters<Scalar>& params, const Config& config) noexcept
+      : GeometricController(params, config, Mixer(params)) {}
+
+  /// With a mixer built from the parameters and a rotor layout (LayoutRotorMixer).
+  template <class M = Mixer,
+            std::enable_if_t<std::is_constructible<M, const QuadrotorParameters<Scalar>&,
+                                                   const RotorLayout<Scalar, 4>&>::value,
+                             int> = 0>
+  GeometricController(const QuadrotorParameters<Scalar>& params, const Config& config,
+                      const RotorLayout<Scalar, 4>& layout) noexcept
+      : GeometricController(params, config, Mixer(params, layout)) {}
+
+  /// With a mixer built by the caller.
+  GeometricController(const QuadrotorParameters<Scalar>& params, const Config& config,
+                      const Mixer& mixer) noexcept
       : params_(params),
         config_(config),
         params_check_(validate(params)),
         config_check_(validate_for(params, config)),
-        rotor_coeff_(params),
+        mixer_(mixer),
         inertia_(params.inertia_xx, params.inertia_yy, params.inertia_zz),
 
         kr_(config.gains.attitude_kr.cwiseProduct(inertia_)),
@@ -163,17 +188,27 @@ class GeometricController {
 
         tan_max_tilt_(std::tan(config.limits.max_reference_tilt)) {}
 
-  /// Result of validating the parameters, then the configuration. A step with an invalid
-  /// one returns kInvalidConfiguration and an all-zero output (motors off).
+  /// Result of validating the parameters, then the configuration, then the mixer. A step with
+  /// an invalid one returns kInvalidConfiguration and an all-zero output (motors off).
   Validation validation() const noexcept {
-    return params_check_.ok ? config_check_ : params_check_;
+    if (!params_check_.ok) return params_check_;
+    if (!config_check_.ok) return config_check_;
+    return mixer_.validation();
   }
+  /// The rotor stage (vehicle/rotor_mixer.hpp).
+  const Mixer& mixer() const noexcept { return mixer_; }
   const QuadrotorParameters<Scalar>& parameters() const noexcept { return params_; }
   const Config& config() const noexcept { return config_; }
   /// The one cycle time of this controller [s]: step() must be called at this period
   /// (simulate() refuses to run a controller whose period differs from its own).
   Scalar control_period() const noexcept { return config_.control_period; }
   static constexpr const char* name() noexcept { return "geometric"; }
+
+  /// Rotor speeds measured by the ESCs [rad/s], in the mixer's layout: the next step's Ωr comes
+  /// from them (see CascadeController::set_measured_rotor_speed for the contract).
+  Status set_measured_rotor_speed(const Vector4<Scalar>& measured) noexcept {
+    return detail::measured_residual_speed(mixer_, params_, measured, last_omega_r_);
+  }
 
   /// Forgets the last rotor speeds (call before a new flight).
   void reset() noexcept { last_omega_r_ = Scalar(0); }
@@ -198,8 +233,8 @@ class GeometricController {
   Status step(const EulerState<Scalar>& x, const TrajectorySample<Scalar>& ref,
               Output& out) noexcept {
     const Status status = detail::guarded_step(
-        params_check_.ok && config_check_.ok, x.is_finite(), ref.is_finite(), params_, rotor_coeff_,
-        out, [&]() noexcept { compute(x, ref, out); }, []() noexcept {});
+        params_check_.ok && config_check_.ok && mixer_ok_, x.is_finite(), ref.is_finite(), params_,
+        mixer_, out, [&]() noexcept { compute(x, ref, out); }, []() noexcept {});
     if (!status.is_error()) last_omega_r_ = out.omega_r;
     return status;
   }
@@ -263,8 +298,7 @@ class GeometricController {
     // 5. Thrust along the current body z, then the rotor map.
     const Scalar u1 = force.dot(rot.col(2));
     out.requested_input = Vector4<Scalar>(u1, moment.x(), moment.y(), moment.z());
-    const RotorCommand<Scalar> rotors =
-        detail::input_to_rotor_speeds(params_, rotor_coeff_, out.requested_input);
+    const RotorCommand<Scalar> rotors = mixer_.mix(params_, out.requested_input);
     out.status.merge(rotors.status);
     out.achieved_input = rotors.achieved.u;
     out.rotor_speed = rotors.speed;
@@ -304,8 +338,9 @@ class GeometricController {
   Config config_;
   Validation params_check_;
   Validation config_check_;
+  Mixer mixer_;
+  bool mixer_ok_ = mixer_.validation().ok;
   // Per-configuration constants hoisted out of the per-step path.
-  detail::RotorMapCoefficients<Scalar> rotor_coeff_;
   Vector3<Scalar> inertia_;  ///< J = (I_xx, I_yy, I_zz) [kg m²]
 
   Vector3<Scalar> kr_;  ///< k_R = attitude_kr J [N m/rad]

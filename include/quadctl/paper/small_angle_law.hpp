@@ -97,9 +97,10 @@ struct SmallAngleLaw {
 };
 
 /// The paper's baseline: PD position control with the small-angle assumption, Euler
-/// backstepping attitude.
-template <class Scalar>
-using SmallAnglePdController = CascadeController<Scalar, SmallAngleLaw>;
+/// backstepping attitude; the "+" rotor map unless another mixer is given.
+template <class Scalar, class Mixer = PlusRotorMixer<Scalar>>
+using SmallAnglePdController =
+    CascadeController<Scalar, SmallAngleLaw, EulerBacksteppingAttitude, Mixer>;
 using SmallAnglePdControllerd = SmallAnglePdController<double>;
 using SmallAnglePdControllerf = SmallAnglePdController<float>;
 

@@ -22,6 +22,7 @@
 #include "quadctl/simulation/faults.hpp"
 #include "quadctl/trajectory/trajectory_concept.hpp"
 #include "quadctl/trajectory/trajectory_sample.hpp"
+#include "quadctl/vehicle/rotor_layout.hpp"
 #include "quadctl/vehicle/rotor_map.hpp"
 
 #include <cmath>
@@ -38,6 +39,11 @@ struct SimulationConfig {
   /// RK4 steps per control period (≥ 1). Default 1: on circle2160 the metrics agree to 7
   /// digits for 1, 2, 4, 10 and 50 sub-steps (attitude poles at 12 rad/s, h·λ = 0.12).
   int substeps = 1;
+  /// The vehicle's rotor frame: the plant turns the rotor speeds it is given into thrust and
+  /// torques through this layout, built from the plant's parameters (plus_layout: the
+  /// closed-form map of vehicle/rotor_map.hpp, bit for bit as before; x_layout). The
+  /// controller's mixer must be of the same frame (LayoutRotorMixer with x_layout for kX).
+  QuadrotorFrame rotor_frame = QuadrotorFrame::kPlus;
 
   /// Number of control periods: round(duration / dt), at least 1.
   std::int64_t periods() const noexcept {
@@ -56,6 +62,8 @@ Validation validate(const SimulationConfig<Scalar>& c) noexcept {
   if (c.control_period > c.duration)
     return Validation::fail("control_period", "must not exceed duration");
   if (c.substeps < 1) return Validation::fail("substeps", "must be at least 1");
+  if (c.rotor_frame != QuadrotorFrame::kPlus && c.rotor_frame != QuadrotorFrame::kX)
+    return Validation::fail("rotor_frame", "is not a QuadrotorFrame");
   if (c.duration / c.control_period > Scalar(1e12))
     return Validation::fail("control_period", "gives more than 1e12 periods");
   return Validation::pass();
@@ -140,9 +148,9 @@ struct NullObserver {
 /// kInvalidConfig, an invalid `faults` kInvalidFaults (nothing runs in either case).
 /// Per period k: the controller sees SensorCorruption::apply(true state at t_k); its rotor
 /// speeds pass the delay line of faults.latency_periods; the motors follow the delayed command
-/// (MotorLag); every RK4 stage at time τ gets the rotor map of the speeds Ω(τ) with the plant's
-/// parameters, the wind and gust force at τ plus the drag of the stage state, and the body
-/// torque.
+/// (MotorLag); every RK4 stage at time τ gets the wrench of the speeds Ω(τ) through the layout
+/// of config.rotor_frame with the plant's parameters, the wind and gust force at τ plus the drag
+/// of the stage state, and the body torque.
 template <class Scalar, class Plant, class Controller, class Trajectory, class Observer>
 SimulationResult<Scalar> simulate(const Plant& plant, Controller& controller,
                                   const Trajectory& trajectory, typename Plant::State& state,
@@ -183,6 +191,18 @@ SimulationResult<Scalar> simulate(const Plant& plant, Controller& controller,
   const bool dragged = !drag.isZero(Scalar(0));
   // Only these make the plant's input vary within a period; otherwise it is formed once.
   const bool per_stage = lag || gust || dragged;
+  // The plant's rotors: E and the spins of the X layout once; "+" keeps its closed form.
+  const bool plus_frame = config.rotor_frame == QuadrotorFrame::kPlus;
+  const RotorLayout<Scalar, 4> layout = quadrotor_layout(params, config.rotor_frame);
+  const Eigen::Matrix<Scalar, 4, 4> effectiveness = layout.effectiveness();
+  const Vector4<Scalar> spin = layout.spin();
+  const auto rotor_input = [&](const Vector4<Scalar>& speed) noexcept {
+    if (plus_frame) return rotor_speeds_to_input(params, speed);
+    PlantInput<Scalar> in;
+    in.u = effectiveness * speed.cwiseProduct(speed);
+    in.omega_r = spin.dot(speed);
+    return in;
+  };
   ControlOutput<Scalar> control;
   for (std::int64_t k = 0; k < n; ++k) {
     const Scalar t = static_cast<Scalar>(k) * dt;
@@ -192,12 +212,12 @@ SimulationResult<Scalar> simulate(const Plant& plant, Controller& controller,
     controller.step(measured, ref, control);
     const Vector4<Scalar> command = delay.push(control.rotor_speed);
     motors.begin_period(command);
-    PlantInput<Scalar> input = rotor_speeds_to_input(params, command);
+    PlantInput<Scalar> input = rotor_input(command);
     input.external_force = disturbance.wind_force;
     input.external_torque = disturbance.body_torque;
     const auto f = [&](Scalar tau, const State& s) noexcept {
       if (!per_stage) return plant.derivative(s, input);
-      PlantInput<Scalar> in = lag ? rotor_speeds_to_input(params, motors.speed_at(tau - t)) : input;
+      PlantInput<Scalar> in = lag ? rotor_input(motors.speed_at(tau - t)) : input;
       in.external_force = disturbance_force(disturbance, tau);
       if (dragged) {
         in.external_force += linear_drag_force(drag, Plant::to_euler_state(s).velocity);

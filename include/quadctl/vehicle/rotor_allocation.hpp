@@ -62,8 +62,7 @@
 #include "quadctl/vehicle/rotor_layout.hpp"
 #include "quadctl/vehicle/rotor_map.hpp"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <array>
@@ -261,10 +260,10 @@ class RotorAllocator {
       if (!(n > Scalar(0))) return Scalar(0);
       normalised.row(a) /= n;
     }
-    const Eigen::SelfAdjointEigenSolver<Matrix4S> es(normalised * normalised.transpose(),
-                                                     Eigen::EigenvaluesOnly);
-    const Vector4<Scalar> lambda = es.eigenvalues();  // ascending
-    return lambda(3) > Scalar(0) ? lambda(0) / lambda(3) : Scalar(0);
+    const Eigen::JacobiSVD<Matrix4S, Eigen::NoQRPreconditioner> svd(normalised *
+                                                                    normalised.transpose());
+    const Vector4<Scalar> sigma = svd.singularValues();  // descending
+    return sigma(0) > Scalar(0) ? sigma(3) / sigma(0) : Scalar(0);
   }
 
   /// Every constant of allocate_finite(): E, E⁺, the facets of every stage.
@@ -294,13 +293,14 @@ class RotorAllocator {
         return Validation::fail("rotor", "the layout gives no thrust or torque about some axis");
     }
     const Effectiveness e_hat = row_norm.cwiseInverse().asDiagonal() * effectiveness_;
-    const Eigen::SelfAdjointEigenSolver<Matrix4S> es(e_hat * e_hat.transpose());
-    const Vector4<Scalar> lambda = es.eigenvalues();
-    if (!(lambda(0) >= kMinGramRatio * lambda(3)))
+    const Eigen::JacobiSVD<Matrix4S, Eigen::NoQRPreconditioner> svd(
+        e_hat * e_hat.transpose(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Vector4<Scalar> sigma = svd.singularValues();  // descending
+    if (!(sigma(3) >= kMinGramRatio * sigma(0)))
       return Validation::fail("rotor",
                               "effectiveness matrix E is rank-deficient or ill-conditioned");
     const Matrix4S gram_inverse =
-        es.eigenvectors() * lambda.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+        svd.matrixV() * sigma.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
     pseudo_inverse_ = e_hat.transpose() * gram_inverse * row_norm.cwiseInverse().asDiagonal();
 
     // Scaled generators G = D⁻¹ E diag(half): each axis divided by its half-range D_a.
@@ -433,10 +433,13 @@ class RotorAllocator {
     if (!(rest_norm.minCoeff() > Scalar(0)))
       return Validation::fail("rotor", "no well-conditioned set of four rotors");
     const Matrix4S rest_hat = rest_norm.cwiseInverse().asDiagonal() * e_rest;
-    const Eigen::FullPivLU<Matrix4S> lu(rest_hat);
-    if (!lu.isInvertible())
+    const Eigen::JacobiSVD<Matrix4S, Eigen::NoQRPreconditioner> rest_svd(
+        rest_hat, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Vector4<Scalar> rest_sigma = rest_svd.singularValues();  // descending
+    if (!(rest_sigma(3) > Scalar(4) * eps * rest_sigma(0)))
       return Validation::fail("rotor", "no well-conditioned set of four rotors");
-    final_inverse_ = lu.inverse() * rest_norm.cwiseInverse().asDiagonal();
+    final_inverse_ = rest_svd.matrixV() * rest_sigma.cwiseInverse().asDiagonal() *
+                     rest_svd.matrixU().transpose() * rest_norm.cwiseInverse().asDiagonal();
     return Validation::pass();
   }
 

@@ -273,4 +273,21 @@ RotorLayout<Scalar, 6> hexarotor_layout(const QuadrotorParameters<Scalar>& p) no
   return layout;
 }
 
+/// The quadrotor frames with a preset: the library's "+" (plus_layout) and PX4's X (x_layout).
+enum class QuadrotorFrame {
+  kPlus,  ///< plus_layout
+  kX,     ///< x_layout
+};
+
+constexpr const char* to_string(QuadrotorFrame f) noexcept {
+  return f == QuadrotorFrame::kX ? "x" : "plus";
+}
+
+/// The preset layout of a frame: plus_layout(p) or x_layout(p).
+template <class Scalar>
+RotorLayout<Scalar, 4> quadrotor_layout(const QuadrotorParameters<Scalar>& p,
+                                        QuadrotorFrame frame) noexcept {
+  return frame == QuadrotorFrame::kX ? x_layout(p) : plus_layout(p);
+}
+
 }  // namespace quadctl
