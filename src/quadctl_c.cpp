@@ -2,8 +2,12 @@
 /// The C API of include/quadctl/c/quadctl_c.h over the header-only C++ library: the one C++
 /// file a C firmware compiles (C++17, Eigen on the include path; -fno-exceptions -fno-rtti
 /// work). No heap (placement new into the caller's quadctl_controller), no exceptions, no RTTI,
-/// no virtual call: quadctl_step() dispatches on the stored kind with a switch and calls the
-/// C++ controller's VehicleState step, so its output is bit for bit the C++ controller's.
+/// no virtual call: quadctl_step() dispatches on the stored kind with a switch (and the
+/// controller's mixer on the layout with a branch, LayoutChoiceMixer) and calls the C++
+/// controller's VehicleState step, so its output is bit for bit the C++ controller's:
+/// StateTransformationController<float> etc. for the "+" layout (PlusRotorMixer),
+/// StateTransformationController<float, LayoutRotorMixer<float>> built with x_layout(params)
+/// etc. for the X layout (tests/c_api checks both).
 ///
 /// Keeping the C mirror in step with the C++ types: every mirrored C++ struct is checked here at
 /// compile time for its number of members (and the status bits and option values for their
@@ -18,6 +22,8 @@
 #include "quadctl/core/status.hpp"
 #include "quadctl/geometry/frames.hpp"
 #include "quadctl/paper/small_angle_law.hpp"
+#include "quadctl/vehicle/rotor_layout.hpp"
+#include "quadctl/vehicle/rotor_mixer.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -42,6 +48,15 @@
 #endif
 #ifndef QUADCTL_C_ENABLE_STATE_TRANSFORMATION_SO3
 #define QUADCTL_C_ENABLE_STATE_TRANSFORMATION_SO3 1
+#endif
+
+// Whether this build contains the X layout (QUADCTL_LAYOUT_X) for the kinds it contains
+// (default 1). With 0 only the "+" layout is compiled (the controllers use PlusRotorMixer
+// alone), quadctl_init() rejects QUADCTL_LAYOUT_X ("layout"), and the general rotor allocator
+// (vehicle/rotor_allocation.hpp) is not linked: about 13.7 kB less code on a Cortex-M4F
+// (docs/c-api.md K8).
+#ifndef QUADCTL_C_ENABLE_LAYOUT_X
+#define QUADCTL_C_ENABLE_LAYOUT_X 1
 #endif
 
 #if !(QUADCTL_C_ENABLE_STATE_TRANSFORMATION || QUADCTL_C_ENABLE_SAA_PD || \
@@ -176,14 +191,73 @@ static_assert(std::is_same<std::underlying_type_t<ReferenceDerivatives>, int>::v
                   std::is_same<std::underlying_type_t<ForceEstimation>, int>::value &&
                   std::is_same<std::underlying_type_t<TorqueEstimation>, int>::value,
               "an option enum's underlying type changed: every int32_t value must convert");
+static_assert(QUADCTL_LAYOUT_PLUS == static_cast<int>(QuadrotorFrame::kPlus) &&
+                  QUADCTL_LAYOUT_X == static_cast<int>(QuadrotorFrame::kX),
+              "QUADCTL_LAYOUT_* differ from quadctl::QuadrotorFrame");
 
 // ------------------------------------------------------------------------------------------
 // The controllers and the storage.
 
-using StController = StateTransformationController<float>;
-using SaaController = SmallAnglePdController<float>;
-using GeoController = GeometricController<float>;
-using So3Controller = StateTransformationSo3Controller<float>;
+/// The rotor stage of the C API's controllers: the layout chosen at run time (quadctl_config.
+/// layout), one controller instantiation per kind for both layouts. It holds both mixers and
+/// calls one: PlusRotorMixer<float> for QUADCTL_LAYOUT_PLUS, LayoutRotorMixer<float> over
+/// x_layout(params) for QUADCTL_LAYOUT_X, so that a step is bit for bit the one of the C++
+/// controller with that mixer (StateTransformationController<float>, or
+/// StateTransformationController<float, LayoutRotorMixer<float>> built with x_layout(params)).
+/// One branch per call instead of a second instantiation of every controller: the general
+/// allocator is linked once, not the cascade twice.
+class LayoutChoiceMixer {
+ public:
+  static constexpr const char* kName = "c_api";
+
+  /// @param layout QUADCTL_LAYOUT_PLUS or QUADCTL_LAYOUT_X (validated by quadctl_init()). The
+  ///        unused LayoutRotorMixer of the "+" layout is built over plus_layout(params).
+  LayoutChoiceMixer(const QuadrotorParameters<float>& params, std::int32_t layout) noexcept
+      : x_(layout == QUADCTL_LAYOUT_X),
+        plus_(params),
+        general_(params, x_ ? x_layout(params) : plus_layout(params)) {}
+
+  Validation validation() const noexcept { return x_ ? general_.validation() : plus_.validation(); }
+  RotorCommand<float> mix(const QuadrotorParameters<float>& params,
+                          const Vector4<float>& u) const noexcept {
+    return x_ ? general_.mix(params, u) : plus_.mix(params, u);
+  }
+  PlantInput<float> input(const QuadrotorParameters<float>& params,
+                          const Vector4<float>& speed) const noexcept {
+    return x_ ? general_.input(params, speed) : plus_.input(params, speed);
+  }
+
+ private:
+  bool x_;
+  PlusRotorMixer<float> plus_;
+  LayoutRotorMixer<float> general_;
+};
+static_assert(is_rotor_mixer<LayoutChoiceMixer, float>::value,
+              "LayoutChoiceMixer must fulfil the mixer contract (vehicle/rotor_mixer.hpp)");
+
+#if QUADCTL_C_ENABLE_LAYOUT_X
+using CMixer = LayoutChoiceMixer;
+CMixer make_mixer(const QuadrotorParameters<float>& p, std::int32_t layout) noexcept {
+  return CMixer(p, layout);
+}
+#else
+using CMixer = PlusRotorMixer<float>;  // the "+" layout only
+CMixer make_mixer(const QuadrotorParameters<float>& p, std::int32_t /*layout*/) noexcept {
+  return CMixer(p);
+}
+#endif
+
+using StController = StateTransformationController<float, CMixer>;
+using SaaController = SmallAnglePdController<float, CMixer>;
+using GeoController = GeometricController<float, CMixer>;
+using So3Controller = StateTransformationSo3Controller<float, CMixer>;
+
+// The largest controllers (with both mixers), whether compiled in or not: the storage size is
+// one ABI for every build.
+using StLargest = StateTransformationController<float, LayoutChoiceMixer>;
+using SaaLargest = SmallAnglePdController<float, LayoutChoiceMixer>;
+using GeoLargest = GeometricController<float, LayoutChoiceMixer>;
+using So3Largest = StateTransformationSo3Controller<float, LayoutChoiceMixer>;
 
 template <class... T>
 constexpr std::size_t max_of(std::size_t a, T... rest) noexcept {
@@ -191,10 +265,12 @@ constexpr std::size_t max_of(std::size_t a, T... rest) noexcept {
   for (const std::size_t v : {rest...}) m = v > m ? v : m;
   return m;
 }
-constexpr std::size_t kObjectSize = max_of(sizeof(StController), sizeof(SaaController),
-                                           sizeof(GeoController), sizeof(So3Controller));
-constexpr std::size_t kObjectAlign = max_of(alignof(StController), alignof(SaaController),
-                                            alignof(GeoController), alignof(So3Controller));
+constexpr std::size_t kObjectSize = max_of(
+    sizeof(StController), sizeof(SaaController), sizeof(GeoController), sizeof(So3Controller),
+    sizeof(StLargest), sizeof(SaaLargest), sizeof(GeoLargest), sizeof(So3Largest));
+constexpr std::size_t kObjectAlign = max_of(
+    alignof(StController), alignof(SaaController), alignof(GeoController), alignof(So3Controller),
+    alignof(StLargest), alignof(SaaLargest), alignof(GeoLargest), alignof(So3Largest));
 
 // No destructor is ever run (re-initialisation constructs over the old object).
 static_assert(std::is_trivially_destructible<StController>::value &&
@@ -207,19 +283,24 @@ static_assert(std::is_trivially_destructible<StController>::value &&
 constexpr std::uint32_t kMagic = 0x51C7C0DEu;
 constexpr std::int32_t kNoController = -1;
 
-/// What quadctl_init() constructs at the start of the storage.
+/// What quadctl_init() constructs at the start of the storage: a header, then room for the
+/// controller, which is placed at the first multiple of kObjectAlign in it. The controllers
+/// need more alignment than a C89 union guarantees on some targets (Eigen's fixed-size
+/// vectors ask for 16 bytes; alignof(double) is 8 on 32-bit ARM), so the object is aligned
+/// inside the storage rather than by the storage's type.
 struct Slot {
   std::uint32_t magic;  ///< kMagic once initialised
   std::int32_t kind;    ///< QUADCTL_KIND_*, or kNoController (init failed before construction)
-  alignas(kObjectAlign) unsigned char object[kObjectSize];
+  std::int32_t layout;  ///< QUADCTL_LAYOUT_* (meaningful when kind is not kNoController)
+  unsigned char room[kObjectAlign - 1 + kObjectSize];  ///< the object, at object_address()
 };
 
 static_assert(sizeof(Slot) <= QUADCTL_CONTROLLER_STORAGE_SIZE,
               "a C++ controller no longer fits QUADCTL_CONTROLLER_STORAGE_SIZE: raise it in "
               "quadctl_c.h (an ABI change: every C file must be rebuilt) and in docs/c-api.md");
 static_assert(alignof(Slot) <= alignof(quadctl_controller),
-              "quadctl_controller is not aligned enough for the C++ controllers: add a member "
-              "of the needed alignment to its union in quadctl_c.h");
+              "quadctl_controller is not aligned enough for the C API's header");
+static_assert((kObjectAlign & (kObjectAlign - 1u)) == 0u, "alignments are powers of two");
 static_assert(std::is_trivially_default_constructible<Slot>::value &&
                   std::is_trivially_destructible<Slot>::value,
               "Slot must stay a trivial header");
@@ -248,13 +329,21 @@ Slot* find_slot(quadctl_controller* c) noexcept {
   return const_cast<Slot*>(find_slot(static_cast<const quadctl_controller*>(c)));
 }
 
+/// Where the controller lives: the first multiple of kObjectAlign in slot.room (the storage
+/// never moves, so this is the same address at every call).
+template <class Byte>
+Byte* object_address(Byte* room) noexcept {
+  const std::size_t misalignment = reinterpret_cast<std::uintptr_t>(room) % kObjectAlign;
+  return room + (misalignment == 0u ? 0u : kObjectAlign - misalignment);
+}
+
 template <class Controller>
 Controller& object_of(Slot& slot) noexcept {
-  return *std::launder(reinterpret_cast<Controller*>(slot.object));
+  return *std::launder(reinterpret_cast<Controller*>(object_address(slot.room)));
 }
 template <class Controller>
 const Controller& object_of(const Slot& slot) noexcept {
-  return *std::launder(reinterpret_cast<const Controller*>(slot.object));
+  return *std::launder(reinterpret_cast<const Controller*>(object_address(slot.room)));
 }
 
 /// Calls f(controller) for the slot's controller; returns false when it holds none.
@@ -304,9 +393,14 @@ bool compiled_in(std::int32_t kind) noexcept {
   }
 }
 
-/// Constructs the controller of `kind` (compiled in) at `where`.
-void construct(std::int32_t kind, void* where, const QuadrotorParameters<float>& p,
-               const quadctl_config& c) noexcept;
+bool known_layout(std::int32_t layout) noexcept {
+  return layout >= 0 && layout < QUADCTL_LAYOUT_COUNT;
+}
+
+/// Whether this build contains the layout (QUADCTL_C_ENABLE_LAYOUT_X).
+bool layout_compiled_in(std::int32_t layout) noexcept {
+  return layout == QUADCTL_LAYOUT_PLUS || QUADCTL_C_ENABLE_LAYOUT_X != 0;
+}
 
 // ------------------------------------------------------------------------------------------
 // Copies between the C structs and the C++ types, member by member (the counts above).
@@ -471,12 +565,14 @@ int fill_config(std::int32_t kind, const ControllerConfig<float>& cascade,
   if (out == nullptr) return QUADCTL_ERROR_NULL_ARGUMENT;
   std::memset(out, 0, sizeof *out);
   out->kind = kind;
+  out->layout = QUADCTL_LAYOUT_PLUS;
   set_cascade(cascade, *out);
   set_geometric(GeometricConfig<float>{}, kind == QUADCTL_KIND_GEOMETRIC, *out);
   return known_kind(kind) ? QUADCTL_OK : QUADCTL_ERROR_INVALID_CONFIG;
 }
 
-void copy_text(const char* text, char* out, std::size_t size) noexcept {
+/// Copies `text` into `out` (`size` bytes, NUL-terminated, truncated); returns its length.
+std::size_t copy_text(const char* text, char* out, std::size_t size) noexcept {
   std::size_t n = 0;
   if (text != nullptr) {
     while (n + 1 < size && text[n] != '\0') {
@@ -485,15 +581,26 @@ void copy_text(const char* text, char* out, std::size_t size) noexcept {
     }
   }
   out[n] = '\0';
+  return n;
 }
 
 /// Writes v into `out` (when not NULL). The geometric kind's gains are "gains.*" in C++ and
-/// geometric_gains.* in C: the name is given as the C struct spells it.
-void report(const Validation& v, std::int32_t kind, quadctl_validation* out) noexcept {
+/// geometric_gains.* in C: the name is given as the C struct spells it. A failure of the
+/// layout's mixer (`from_mixer`: its fields, "rotor.max_speed", ..., are the layout's, built
+/// from the parameters) is reported as field "layout", problem "<its field>: <its problem>".
+void report(const Validation& v, std::int32_t kind, quadctl_validation* out,
+            bool from_mixer = false) noexcept {
   if (out == nullptr) return;
   out->ok = v.ok ? 1 : 0;
   const char* field = v.ok ? "" : v.field;
   const char kGains[] = "gains.";
+  if (!v.ok && from_mixer) {
+    copy_text("layout", out->field, sizeof out->field);
+    std::size_t used = copy_text(field, out->problem, sizeof out->problem);
+    used += copy_text(": ", out->problem + used, sizeof out->problem - used);
+    copy_text(v.problem, out->problem + used, sizeof out->problem - used);
+    return;
+  }
   if (!v.ok && kind == QUADCTL_KIND_GEOMETRIC && field != nullptr &&
       std::strncmp(field, kGains, sizeof kGains - 1) == 0) {
     const char kPrefix[] = "geometric_gains.";
@@ -506,27 +613,29 @@ void report(const Validation& v, std::int32_t kind, quadctl_validation* out) noe
   copy_text(v.ok ? "" : v.problem, out->problem, sizeof out->problem);
 }
 
-void construct(std::int32_t kind, void* where, const QuadrotorParameters<float>& p,
-               const quadctl_config& c) noexcept {
+/// Constructs the controller of `kind` with the rotors of `layout` (both compiled in) at
+/// `where`.
+void construct(std::int32_t kind, std::int32_t layout, void* where,
+               const QuadrotorParameters<float>& p, const quadctl_config& c) noexcept {
   switch (kind) {
 #if QUADCTL_C_ENABLE_STATE_TRANSFORMATION
     case QUADCTL_KIND_STATE_TRANSFORMATION:
-      ::new (where) StController(p, cascade_of(c));
+      ::new (where) StController(p, cascade_of(c), make_mixer(p, layout));
       break;
 #endif
 #if QUADCTL_C_ENABLE_SAA_PD
     case QUADCTL_KIND_SAA_PD:
-      ::new (where) SaaController(p, cascade_of(c));
+      ::new (where) SaaController(p, cascade_of(c), make_mixer(p, layout));
       break;
 #endif
 #if QUADCTL_C_ENABLE_GEOMETRIC
     case QUADCTL_KIND_GEOMETRIC:
-      ::new (where) GeoController(p, geometric_of(c));
+      ::new (where) GeoController(p, geometric_of(c), make_mixer(p, layout));
       break;
 #endif
 #if QUADCTL_C_ENABLE_STATE_TRANSFORMATION_SO3
     case QUADCTL_KIND_STATE_TRANSFORMATION_SO3:
-      ::new (where) So3Controller(p, cascade_of(c));
+      ::new (where) So3Controller(p, cascade_of(c), make_mixer(p, layout));
       break;
 #endif
     default:
@@ -621,6 +730,7 @@ int quadctl_init(quadctl_controller* controller, const quadctl_params* params,
   Slot* slot = ::new (static_cast<void*>(bytes_of(controller))) Slot;
   slot->magic = kMagic;
   slot->kind = kNoController;
+  slot->layout = QUADCTL_LAYOUT_PLUS;
   if (params == nullptr || config == nullptr) {
     report(Validation::fail(params == nullptr ? "params" : "config", "is NULL"), kNoController,
            validation);
@@ -636,14 +746,31 @@ int quadctl_init(quadctl_controller* controller, const quadctl_params* params,
            validation);
     return QUADCTL_ERROR_INVALID_CONFIG;
   }
+  const std::int32_t layout = config->layout;
+  if (!known_layout(layout)) {
+    report(Validation::fail("layout", "unknown rotor layout (QUADCTL_LAYOUT_*)"), kind, validation);
+    return QUADCTL_ERROR_INVALID_CONFIG;
+  }
+  if (!layout_compiled_in(layout)) {
+    report(Validation::fail("layout", "not compiled into this build (QUADCTL_C_ENABLE_LAYOUT_X)"),
+           kind, validation);
+    return QUADCTL_ERROR_INVALID_CONFIG;
+  }
   const QuadrotorParameters<float> p = to_cpp(*params);
-  construct(kind, static_cast<void*>(slot->object), p, *config);
+  construct(kind, layout, static_cast<void*>(object_address(slot->room)), p, *config);
   slot->kind = kind;
-  // The controller's own verdict: parameters first, then the configuration for the vehicle.
+  slot->layout = layout;
+  // The controller's own verdict: parameters first, then the configuration for the vehicle,
+  // then the mixer (the layout for the vehicle).
   const Validation params_check = validate(p);
   Validation verdict = Validation::pass();
-  visit(*slot, [&](const auto& c) noexcept { verdict = c.validation(); });
-  report(verdict, kind, validation);
+  bool from_mixer = false;
+  visit(*slot, [&](const auto& c) noexcept {
+    verdict = c.validation();
+    const Validation m = c.mixer().validation();
+    from_mixer = !verdict.ok && !m.ok && verdict.field == m.field && verdict.problem == m.problem;
+  });
+  report(verdict, kind, validation, from_mixer);
   if (verdict.ok) return QUADCTL_OK;
   return params_check.ok ? QUADCTL_ERROR_INVALID_CONFIG : QUADCTL_ERROR_INVALID_PARAMS;
 }
@@ -688,6 +815,23 @@ std::uint32_t quadctl_step(quadctl_controller* controller, const quadctl_state* 
   return status;
 }
 
+std::uint32_t quadctl_set_measured_rotor_speed(quadctl_controller* controller,
+                                               const float speed[4]) noexcept {
+  Slot* slot = find_slot(controller);
+  std::uint32_t refused = 0u;
+  if (slot == nullptr) {
+    refused = QUADCTL_STATUS_INVALID_ARGUMENT;
+  } else if (slot->kind == kNoController) {
+    refused = QUADCTL_STATUS_INVALID_CONFIGURATION;
+  }
+  if (speed == nullptr) return refused | QUADCTL_STATUS_INVALID_ARGUMENT;
+  if (refused != 0u) return refused;
+  const Vector4<float> measured(speed[0], speed[1], speed[2], speed[3]);
+  std::uint32_t status = 0u;
+  visit(*slot, [&](auto& c) noexcept { status = c.set_measured_rotor_speed(measured).bits(); });
+  return status;
+}
+
 float quadctl_control_period(const quadctl_controller* controller) noexcept {
   const Slot* slot = find_slot(controller);
   float period = 0.0f;
@@ -698,6 +842,11 @@ float quadctl_control_period(const quadctl_controller* controller) noexcept {
 std::int32_t quadctl_kind(const quadctl_controller* controller) noexcept {
   const Slot* slot = find_slot(controller);
   return slot == nullptr ? kNoController : slot->kind;
+}
+
+std::int32_t quadctl_layout(const quadctl_controller* controller) noexcept {
+  const Slot* slot = find_slot(controller);
+  return slot == nullptr || slot->kind == kNoController ? kNoController : slot->layout;
 }
 
 const char* quadctl_status_name(std::uint32_t bit) noexcept {

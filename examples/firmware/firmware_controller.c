@@ -15,6 +15,8 @@ static quadctl_controller g_controller;
 static quadctl_params g_params;
 static fw_telemetry g_telemetry;
 static uint32_t g_last_tick;
+static float g_esc_speed[4]; /* the ESCs' last report, until the next step */
+static int g_esc_fresh;
 
 /* The vehicle. A real firmware sets its own values here (or reads them from its parameter
  * store); these are the library's defaults: the paper's 1 kg "+" quadrotor. */
@@ -27,10 +29,12 @@ void controller_init(void) {
   quadctl_config config;
   memset(&g_telemetry, 0, sizeof g_telemetry);
   g_last_tick = 0u;
+  g_esc_fresh = 0;
   vehicle_parameters(&g_params);
   /* The flight preset: rigid-body torque map, integral action, angular disturbance observer. */
   (void)quadctl_config_flight(QUADCTL_KIND_STATE_TRANSFORMATION, &config);
   config.control_period = 1.0f / (float)FIRMWARE_CONTROL_RATE_HZ;
+  config.layout = FIRMWARE_LAYOUT; /* the frame: "+" or X (firmware_controller.h) */
   g_telemetry.init_result =
       (int32_t)quadctl_init(&g_controller, &g_params, &config, &g_telemetry.validation);
 }
@@ -47,6 +51,7 @@ int controller_test(void) {
 
   if (g_telemetry.init_result != QUADCTL_OK || !g_telemetry.validation.ok) return 0;
   if (quadctl_control_period(&g_controller) != 1.0f / (float)FIRMWARE_CONTROL_RATE_HZ) return 0;
+  if (quadctl_layout(&g_controller) != FIRMWARE_LAYOUT) return 0;
 
   /* Hover at the origin: level, at rest, on the reference. */
   memset(&state, 0, sizeof state);
@@ -113,6 +118,11 @@ void controller_step(uint32_t tick, const fw_sensors* sensors, const fw_setpoint
   g_last_tick = tick;
   if (sensors != NULL) to_state(sensors, &state);
   if (setpoint != NULL) to_reference(setpoint, &reference);
+  if (g_esc_fresh) {
+    g_esc_fresh = 0;
+    g_telemetry.esc_status = quadctl_set_measured_rotor_speed(&g_controller, g_esc_speed);
+    if (g_telemetry.esc_status != 0u) ++g_telemetry.esc_refused;
+  }
   /* A NULL sensor or setpoint pointer is passed on: the C API reports it and flies its
    * documented fallback. */
   status = quadctl_step(&g_controller, sensors != NULL ? &state : NULL,
@@ -131,6 +141,13 @@ void controller_step(uint32_t tick, const fw_sensors* sensors, const fw_setpoint
     motors->rotor_speed[i] = speed;
     motors->ratio[i] = (uint16_t)ratio;
   }
+}
+
+void controller_esc_speeds(const float speed[4]) {
+  int i;
+  if (speed == NULL) return;
+  for (i = 0; i < 4; ++i) g_esc_speed[i] = speed[i];
+  g_esc_fresh = 1;
 }
 
 const fw_telemetry* controller_telemetry(void) { return &g_telemetry; }

@@ -6,9 +6,11 @@
 #                       configurations, NULL pointers, status names, NED/FRD.
 #   c_api.header_c89    the header alone, compiled as C89 (-std=c89 -pedantic-errors).
 #   c_api.<gtest>       test_c_api_equivalence.cpp (C defaults = C++ defaults, bit-for-bit steps
-#                       against the C++ controllers, frames, no heap) and
+#                       against the C++ controllers in the "+" and X layouts, measured rotor
+#                       speeds, the X layout flying an X-frame rigid body, frames, no heap) and
 #                       test_firmware_closed_loop.cpp (the firmware example's self-test, a 2 s
-#                       hover and a circle at 500 Hz against the rigid body).
+#                       hover and a circle at 500 Hz against the rigid body, ESC telemetry).
+#   c_api.x.<gtest>     test_firmware_closed_loop.cpp with the firmware built for an X frame.
 # The top project is C++ only; C is enabled here, where it is used (and the C tests are skipped
 # with a message when there is no C compiler).
 include(CheckLanguage)
@@ -25,6 +27,7 @@ set(quadctl_firmware_dir "${PROJECT_SOURCE_DIR}/examples/firmware")
 # The one C++ file, compiled as a firmware compiles it: no exceptions, no RTTI, strict warnings.
 add_library(quadctl_c_api_obj OBJECT "${quadctl_c_api_source}")
 target_link_libraries(quadctl_c_api_obj PRIVATE quadctl::quadctl quadctl_warnings)
+# With the X rotor layout (QUADCTL_LAYOUT_X) of every kind: the default (docs/c-api.md K1).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(quadctl_c_api_obj PRIVATE -fno-exceptions -fno-rtti)
 elseif(MSVC)
@@ -64,6 +67,22 @@ set_target_properties(quadctl_firmware_example_obj PROPERTIES C_STANDARD 99 C_ST
                                                               C_EXTENSIONS OFF)
 target_compile_options(quadctl_firmware_example_obj PRIVATE ${quadctl_c_warnings})
 target_link_libraries(quadctl_c_api_tests PRIVATE quadctl_firmware_example_obj)
+
+# The firmware example for an X frame (-DFIRMWARE_LAYOUT=QUADCTL_LAYOUT_X): its closed-loop tests
+# again, against an X-frame plant (tests c_api.x.Firmware.*).
+add_library(quadctl_firmware_example_x_obj OBJECT "${quadctl_firmware_dir}/firmware_controller.c")
+target_include_directories(quadctl_firmware_example_x_obj PUBLIC "${quadctl_firmware_dir}"
+                                                                 "${PROJECT_SOURCE_DIR}/include")
+target_compile_definitions(quadctl_firmware_example_x_obj PUBLIC FIRMWARE_LAYOUT=QUADCTL_LAYOUT_X)
+set_target_properties(quadctl_firmware_example_x_obj PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED
+                                                                ON C_EXTENSIONS OFF)
+target_compile_options(quadctl_firmware_example_x_obj PRIVATE ${quadctl_c_warnings})
+add_executable(quadctl_c_api_firmware_x_tests test_firmware_closed_loop.cpp)
+target_link_libraries(
+  quadctl_c_api_firmware_x_tests PRIVATE quadctl_firmware_example_x_obj quadctl_c_api_obj
+                                         quadctl::quadctl quadctl_warnings GTest::gtest_main)
+gtest_discover_tests(quadctl_c_api_firmware_x_tests TEST_PREFIX "c_api.x." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS c_api)
 
 # The test in C, linked by the C linker (the C++ file needs no C++ runtime), with libm.
 add_executable(quadctl_c_api_test_c test_c_api.c)

@@ -2,11 +2,16 @@
  * The quadctl C API used from C (C99, -Wall -Wextra -Wpedantic -Werror), linked with the C
  * linker against src/quadctl_c.cpp compiled with -fno-exceptions -fno-rtti.
  *
- * Checks, for every controller kind: init with the defaults, a hover step (thrust m g, equal
- * rotor speeds, status 0), a NaN state (non-finite-state bit, finite outputs); invalid
- * parameters and configurations (init fails naming the field; steps then report an invalid
- * configuration with the motors off); NULL pointers everywhere (an error, never a crash); the
- * status names; the NED/FRD conversions. Exit status 0 when every check passes.
+ * Checks, for every controller kind in both rotor layouts ("+" and X): init with the defaults,
+ * a hover step (thrust m g, equal rotor speeds, status 0), a tilted, turning step whose rotor
+ * speeds give the achieved wrench through the layout's own numbering (the header's convention
+ * block, computed here), a NaN state (non-finite-state bit, finite outputs); a 3 s flight of
+ * the X layout against a rigid body written here from the X table (its rotor speeds mapped to
+ * thrust and torques by that table), from an offset to within 5 mm; measured rotor speeds (their
+ * status bits, and that the next step uses them); invalid parameters and configurations (init
+ * fails naming the field, e.g. an unknown layout; steps then report an invalid configuration
+ * with the motors off); NULL pointers everywhere (an error, never a crash); the status names;
+ * the NED/FRD conversions. Exit status 0 when every check passes.
  */
 #include <quadctl/c/quadctl_c.h>
 
@@ -74,8 +79,54 @@ static void level_at_rest(quadctl_state* s) {
 
 static int near(float a, float b, float tol) { return fabsf(a - b) <= tol; }
 
-static void test_kind(int32_t kind) {
-  const char* ctx = kind_name(kind);
+/* The rotors of a layout as the header's convention block gives them: position (x, y) in units
+ * of the arm length, spin (+1 counter-clockwise seen from above). */
+typedef struct rotor_geometry {
+  float x, y, spin;
+} rotor_geometry;
+
+static void layout_rotors(int32_t layout, rotor_geometry r[4]) {
+  const float a = 0.70710678f; /* 1/sqrt 2 */
+  if (layout == QUADCTL_LAYOUT_X) {
+    /* 1 front right CCW, 2 rear left CCW, 3 front left CW, 4 rear right CW */
+    r[0].x = a, r[0].y = -a, r[0].spin = 1.0f;
+    r[1].x = -a, r[1].y = a, r[1].spin = 1.0f;
+    r[2].x = a, r[2].y = a, r[2].spin = -1.0f;
+    r[3].x = -a, r[3].y = -a, r[3].spin = -1.0f;
+  } else {
+    /* 1 left CW, 2 rear CCW, 3 right CW, 4 front CCW */
+    r[0].x = 0.0f, r[0].y = 1.0f, r[0].spin = -1.0f;
+    r[1].x = -1.0f, r[1].y = 0.0f, r[1].spin = 1.0f;
+    r[2].x = 0.0f, r[2].y = -1.0f, r[2].spin = -1.0f;
+    r[3].x = 1.0f, r[3].y = 0.0f, r[3].spin = 1.0f;
+  }
+}
+
+/* (u1..u4) and Omega_r of rotor speeds in a layout's numbering: thrust b O^2 along +z at
+ * (x, y) l gives the torque (y, -x, 0) l b O^2, the drag -spin d O^2 about +z. */
+static void wrench_of(const quadctl_params* p, int32_t layout, const float speed[4], float u[4],
+                      float* omega_r) {
+  rotor_geometry r[4];
+  int i;
+  layout_rotors(layout, r);
+  u[0] = u[1] = u[2] = u[3] = 0.0f;
+  *omega_r = 0.0f;
+  for (i = 0; i < 4; ++i) {
+    const float f = p->thrust_factor * speed[i] * speed[i];
+    u[0] += f;
+    u[1] += r[i].y * p->arm_length * f;
+    u[2] -= r[i].x * p->arm_length * f;
+    u[3] -= r[i].spin * p->drag_factor * speed[i] * speed[i];
+    *omega_r += r[i].spin * speed[i];
+  }
+}
+
+static const char* layout_name(int32_t layout) {
+  return layout == QUADCTL_LAYOUT_X ? "x" : (layout == QUADCTL_LAYOUT_PLUS ? "plus" : "unknown");
+}
+
+static void test_kind(int32_t kind, int32_t layout) {
+  char ctx[64];
   quadctl_params params;
   quadctl_config config;
   quadctl_validation validation;
@@ -87,14 +138,18 @@ static void test_kind(int32_t kind) {
   float weight;
   int i;
 
+  sprintf(ctx, "%s, %s", kind_name(kind), layout_name(layout));
   quadctl_params_default(&params);
   check(quadctl_config_default(kind, &config) == QUADCTL_OK, "config_default returns OK", ctx);
   check(config.kind == kind, "config_default sets the kind", ctx);
+  check(config.layout == QUADCTL_LAYOUT_PLUS, "config_default: the + layout", ctx);
+  config.layout = layout;
   memset(&validation, 0x55, sizeof validation);
   check(quadctl_init(&controller, &params, &config, &validation) == QUADCTL_OK, "init OK", ctx);
   check(validation.ok == 1 && validation.field[0] == '\0' && validation.problem[0] == '\0',
         "validation ok, empty field and problem", ctx);
   check(quadctl_kind(&controller) == kind, "quadctl_kind", ctx);
+  check(quadctl_layout(&controller) == layout, "quadctl_layout", ctx);
   check(quadctl_control_period(&controller) == config.control_period, "control period", ctx);
 
   /* Hover: level, at rest, on the reference. */
@@ -113,6 +168,38 @@ static void test_kind(int32_t kind) {
   check(out.rotor_speed[0] > params.min_rotor_speed && out.rotor_speed[0] < params.max_rotor_speed,
         "hover: rotor speed within the limits", ctx);
   check(output_finite(&out), "hover: finite output", ctx);
+
+  /* Tilted and turning, off the reference: the rotor speeds give the achieved wrench and Omega_r
+   * through the layout's numbering (each torque axis exercised). */
+  {
+    float u[4];
+    float omega_r;
+    level_at_rest(&state);
+    state.attitude[0] = 0.99875f; /* about 5 degrees about (1, -1, 0.5)/|.| */
+    state.attitude[1] = 0.033f;
+    state.attitude[2] = -0.033f;
+    state.attitude[3] = 0.0165f;
+    state.body_rate[0] = 0.3f;
+    state.body_rate[1] = -0.2f;
+    state.body_rate[2] = 0.4f;
+    state.position[0] = 0.05f;
+    state.position[1] = -0.04f;
+    reference.yaw = 0.2f;
+    quadctl_reset(&controller);
+    status = quadctl_step(&controller, &state, &reference, &out);
+    check(!QUADCTL_STATUS_IS_ERROR(status), "tilted: no error", ctx);
+    wrench_of(&params, layout, out.rotor_speed, u, &omega_r);
+    check(near(u[0], out.achieved_input[0], 1e-4f * weight), "tilted: thrust of the numbering",
+          ctx);
+    for (i = 1; i < 4; ++i) {
+      check(fabsf(out.achieved_input[i]) > 1e-5f, "tilted: a torque about every axis", ctx);
+      check(near(u[i], out.achieved_input[i], 1e-3f * fabsf(out.achieved_input[i]) + 1e-7f),
+            "tilted: torque of the numbering", ctx);
+    }
+    check(near(omega_r, out.omega_r, 1e-4f * out.rotor_speed[0]),
+          "tilted: Omega_r of the numbering", ctx);
+    reference.yaw = 0.0f;
+  }
 
   /* The same hover expressed in NED/FRD (level, nose north) gives the same thrust. */
   {
@@ -169,6 +256,166 @@ static void test_kind(int32_t kind) {
   status = quadctl_step(&controller, &state, &reference, &out);
   check(status == 0u && near(out.achieved_input[0], weight, 1e-4f * weight), "reset: hover again",
         ctx);
+
+  /* Measured rotor speeds: the status bits of each case. */
+  {
+    float speed[4];
+    for (i = 0; i < 4; ++i) speed[i] = out.rotor_speed[i];
+    check(quadctl_set_measured_rotor_speed(&controller, speed) == 0u, "measured: taken", ctx);
+    speed[2] = nanf("");
+    check(quadctl_set_measured_rotor_speed(&controller, speed) == QUADCTL_STATUS_NON_FINITE_STATE,
+          "measured NaN: non-finite state", ctx);
+    speed[2] = INFINITY;
+    check(quadctl_set_measured_rotor_speed(&controller, speed) == QUADCTL_STATUS_NON_FINITE_STATE,
+          "measured Inf: non-finite state", ctx);
+    speed[2] = -1.0f;
+    check(quadctl_set_measured_rotor_speed(&controller, speed) ==
+              QUADCTL_STATUS_INVALID_CONFIGURATION,
+          "measured negative: invalid configuration", ctx);
+    check(quadctl_set_measured_rotor_speed(&controller, NULL) == QUADCTL_STATUS_INVALID_ARGUMENT,
+          "measured NULL speeds: invalid argument", ctx);
+    status = quadctl_step(&controller, &state, &reference, &out);
+    check(status == 0u, "a step after measured speeds", ctx);
+  }
+}
+
+/* The measured rotor speeds reach the next step: equal controllers step the same turning
+ * state; one told of speeds far from its command gives other torques (the gyroscopic term), one
+ * told of exactly its last command the same output as one told nothing. */
+static void test_measured_speed(int32_t kind, int32_t layout) {
+  char ctx[64];
+  quadctl_params params;
+  quadctl_config config;
+  quadctl_controller a;
+  quadctl_controller b;
+  quadctl_controller c;
+  quadctl_state state;
+  quadctl_reference reference;
+  quadctl_output out_a;
+  quadctl_output out_b;
+  quadctl_output out_c;
+  float speed[4];
+  int i;
+  int differ = 0;
+
+  sprintf(ctx, "measured speeds, %s, %s", kind_name(kind), layout_name(layout));
+  quadctl_params_default(&params);
+  params.rotor_inertia = 1e-4f; /* a gyroscopic term large enough to see */
+  quadctl_config_default(kind, &config);
+  config.layout = layout;
+  check(quadctl_init(&a, &params, &config, NULL) == QUADCTL_OK &&
+            quadctl_init(&b, &params, &config, NULL) == QUADCTL_OK &&
+            quadctl_init(&c, &params, &config, NULL) == QUADCTL_OK,
+        "init", ctx);
+  level_at_rest(&state);
+  state.body_rate[0] = 1.0f;
+  state.body_rate[1] = -0.8f;
+  memset(&reference, 0, sizeof reference);
+  quadctl_step(&a, &state, &reference, &out_a);
+  quadctl_step(&b, &state, &reference, &out_b);
+  quadctl_step(&c, &state, &reference, &out_c);
+  check(quadctl_set_measured_rotor_speed(&c, out_c.rotor_speed) == 0u, "own command taken", ctx);
+  /* Rotors 1 and 2 fast, 3 and 4 slow: a large Omega_r of either sign convention. */
+  speed[0] = speed[1] = 0.9f * params.max_rotor_speed;
+  speed[2] = speed[3] = 1.1f * params.min_rotor_speed;
+  check(quadctl_set_measured_rotor_speed(&b, speed) == 0u, "measured speeds taken", ctx);
+  quadctl_step(&a, &state, &reference, &out_a);
+  quadctl_step(&b, &state, &reference, &out_b);
+  quadctl_step(&c, &state, &reference, &out_c);
+  for (i = 1; i < 4; ++i) differ = differ || out_a.requested_input[i] != out_b.requested_input[i];
+  check(differ, "the measured speeds change the next step's torques", ctx);
+  check(memcmp(&out_a, &out_c, sizeof out_a) == 0,
+        "measured = the last command: the same step as without", ctx);
+}
+
+/* A rigid body with the X table of the header (not the library's model): thrust and torques
+ * from the rotor speeds in the X numbering, Newton-Euler, semi-implicit Euler steps of 0.5 ms
+ * with the speeds held over each 2 ms control period. The X layout, from 5 cm off and 5 degrees
+ * of roll, must hover on the reference within 5 mm after 3 s, level and facing east. */
+typedef struct body {
+  float p[3], v[3], q[4], w[3];
+} body;
+
+static void body_step(body* s, const quadctl_params* prm, const float u[4], float dt) {
+  /* thrust direction R e_z, R from q = (w, x, y, z) */
+  const float qw = s->q[0], qx = s->q[1], qy = s->q[2], qz = s->q[3];
+  const float ez[3] = {2.0f * (qx * qz + qw * qy), 2.0f * (qy * qz - qw * qx),
+                       1.0f - 2.0f * (qx * qx + qy * qy)};
+  const float inertia[3] = {prm->inertia_xx, prm->inertia_yy, prm->inertia_zz};
+  float jw[3];
+  float dq[4];
+  float n;
+  int i;
+  for (i = 0; i < 3; ++i) {
+    s->v[i] += dt * (ez[i] * u[0] / prm->mass - (i == 2 ? prm->gravity : 0.0f));
+    s->p[i] += dt * s->v[i];
+    jw[i] = inertia[i] * s->w[i];
+  }
+  /* J w' = tau - w x J w */
+  s->w[0] += dt * (u[1] - (s->w[1] * jw[2] - s->w[2] * jw[1])) / inertia[0];
+  s->w[1] += dt * (u[2] - (s->w[2] * jw[0] - s->w[0] * jw[2])) / inertia[1];
+  s->w[2] += dt * (u[3] - (s->w[0] * jw[1] - s->w[1] * jw[0])) / inertia[2];
+  /* q' = q (0, w) / 2 */
+  dq[0] = -0.5f * (qx * s->w[0] + qy * s->w[1] + qz * s->w[2]);
+  dq[1] = 0.5f * (qw * s->w[0] + qy * s->w[2] - qz * s->w[1]);
+  dq[2] = 0.5f * (qw * s->w[1] + qz * s->w[0] - qx * s->w[2]);
+  dq[3] = 0.5f * (qw * s->w[2] + qx * s->w[1] - qy * s->w[0]);
+  n = 0.0f;
+  for (i = 0; i < 4; ++i) {
+    s->q[i] += dt * dq[i];
+    n += s->q[i] * s->q[i];
+  }
+  n = sqrtf(n);
+  for (i = 0; i < 4; ++i) s->q[i] /= n;
+}
+
+static void test_x_flight(int32_t kind) {
+  char ctx[64];
+  quadctl_params params;
+  quadctl_config config;
+  quadctl_controller controller;
+  quadctl_state state;
+  quadctl_reference reference;
+  quadctl_output out;
+  body s;
+  uint32_t seen = 0u;
+  int k;
+  int j;
+  int i;
+  float u[4];
+  float omega_r;
+
+  sprintf(ctx, "X flight, %s", kind_name(kind));
+  quadctl_params_default(&params);
+  quadctl_config_default(kind, &config);
+  config.layout = QUADCTL_LAYOUT_X;
+  check(quadctl_init(&controller, &params, &config, NULL) == QUADCTL_OK, "init", ctx);
+  memset(&s, 0, sizeof s);
+  s.p[0] = 0.05f;
+  s.p[1] = -0.05f;
+  s.p[2] = -0.05f;
+  s.q[0] = 0.99905f; /* 5 degrees of roll */
+  s.q[1] = 0.04362f;
+  memset(&reference, 0, sizeof reference);
+  for (k = 0; k < 1500; ++k) { /* 3 s at 500 Hz */
+    for (i = 0; i < 3; ++i) {
+      state.position[i] = s.p[i];
+      state.velocity[i] = s.v[i];
+      state.body_rate[i] = s.w[i];
+    }
+    for (i = 0; i < 4; ++i) state.attitude[i] = s.q[i];
+    seen |= quadctl_step(&controller, &state, &reference, &out);
+    /* The ESCs report the speeds they run at: the commanded ones. */
+    seen |= quadctl_set_measured_rotor_speed(&controller, out.rotor_speed);
+    wrench_of(&params, QUADCTL_LAYOUT_X, out.rotor_speed, u, &omega_r);
+    for (j = 0; j < 4; ++j) body_step(&s, &params, u, config.control_period / 4.0f);
+  }
+  check(!QUADCTL_STATUS_IS_ERROR(seen), "no error in flight", ctx);
+  check(fabsf(s.p[0]) < 5e-3f && fabsf(s.p[1]) < 5e-3f && fabsf(s.p[2]) < 5e-3f,
+        "on the reference within 5 mm", ctx);
+  check(fabsf(s.q[1]) < 5e-3f && fabsf(s.q[2]) < 5e-3f && fabsf(s.q[3]) < 5e-3f,
+        "level, facing east", ctx);
+  check(fabsf(s.v[0]) + fabsf(s.v[1]) + fabsf(s.v[2]) < 1e-2f, "at rest", ctx);
 }
 
 /* Init must fail with `code`, naming `field`; every step then has the motors off. */
@@ -236,6 +483,30 @@ static void test_invalid(void) {
   expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "geometric_gains.position_kp",
                  "geometric kp < 0");
   quadctl_config_default(QUADCTL_KIND_STATE_TRANSFORMATION, &config);
+  config.layout = 2;
+  expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "layout", "layout 2");
+  config.layout = -1;
+  expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "layout", "layout -1");
+  quadctl_config_default(QUADCTL_KIND_GEOMETRIC, &config);
+  config.layout = 0x7fffffff;
+  expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "layout", "geometric, layout max");
+  /* The layout is checked before the parameters (it decides what is constructed), after the
+   * kind. */
+  params.mass = 0.0f;
+  expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "layout", "layout before params");
+  config.kind = 42;
+  expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "kind", "kind before layout");
+  quadctl_params_default(&params);
+  /* Parameters are checked first for the X layout too. */
+  quadctl_config_default(QUADCTL_KIND_STATE_TRANSFORMATION_SO3, &config);
+  config.layout = QUADCTL_LAYOUT_X;
+  params.max_rotor_speed = 10.0f;
+  expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_PARAMS, "max_rotor_speed",
+                 "X: rotors cannot lift");
+  quadctl_params_default(&params);
+  config.gains.k9 = -1.0f;
+  expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "gains.k9", "X: k9 < 0");
+  quadctl_config_default(QUADCTL_KIND_STATE_TRANSFORMATION, &config);
   config.kind = 42;
   expect_invalid(&params, &config, QUADCTL_ERROR_INVALID_CONFIG, "kind", "unknown kind");
   check(quadctl_config_default(-1, &config) == QUADCTL_ERROR_INVALID_CONFIG,
@@ -285,6 +556,28 @@ static void test_null_and_uninitialised(void) {
   check(quadctl_control_period(NULL) == 0.0f, "control_period(NULL) = 0", ctx);
   check(quadctl_control_period(&never_initialised) == 0.0f, "control_period(uninit) = 0", ctx);
   check(quadctl_kind(NULL) == -1 && quadctl_kind(&never_initialised) == -1, "kind(NULL) = -1", ctx);
+  check(quadctl_layout(NULL) == -1 && quadctl_layout(&never_initialised) == -1, "layout(NULL) = -1",
+        ctx);
+  {
+    float speed[4] = {400.0f, 400.0f, 400.0f, 400.0f};
+    quadctl_controller failed;
+    check(quadctl_set_measured_rotor_speed(NULL, speed) == QUADCTL_STATUS_INVALID_ARGUMENT,
+          "set_measured_rotor_speed(NULL controller)", ctx);
+    check(quadctl_set_measured_rotor_speed(NULL, NULL) == QUADCTL_STATUS_INVALID_ARGUMENT,
+          "set_measured_rotor_speed(NULL, NULL)", ctx);
+    check(quadctl_set_measured_rotor_speed(&never_initialised, speed) ==
+              QUADCTL_STATUS_INVALID_ARGUMENT,
+          "set_measured_rotor_speed(uninitialised)", ctx);
+    check(quadctl_init(&failed, NULL, &config, NULL) == QUADCTL_ERROR_NULL_ARGUMENT,
+          "init(NULL params)", ctx);
+    check(quadctl_kind(&failed) == -1 && quadctl_layout(&failed) == -1, "failed: kind, layout -1",
+          ctx);
+    check(quadctl_set_measured_rotor_speed(&failed, speed) == QUADCTL_STATUS_INVALID_CONFIGURATION,
+          "set_measured_rotor_speed(failed init)", ctx);
+    check(quadctl_set_measured_rotor_speed(&failed, NULL) ==
+              (QUADCTL_STATUS_INVALID_CONFIGURATION | QUADCTL_STATUS_INVALID_ARGUMENT),
+          "set_measured_rotor_speed(failed init, NULL)", ctx);
+  }
   quadctl_params_default(NULL);
   check(quadctl_config_default(QUADCTL_KIND_GEOMETRIC, NULL) == QUADCTL_ERROR_NULL_ARGUMENT,
         "config_default(NULL)", ctx);
@@ -360,7 +653,14 @@ static void test_frames(void) {
 
 int main(void) {
   int32_t kind;
-  for (kind = 0; kind < QUADCTL_KIND_COUNT; ++kind) test_kind(kind);
+  int32_t layout;
+  for (kind = 0; kind < QUADCTL_KIND_COUNT; ++kind) {
+    for (layout = 0; layout < QUADCTL_LAYOUT_COUNT; ++layout) {
+      test_kind(kind, layout);
+      test_measured_speed(kind, layout);
+    }
+    test_x_flight(kind);
+  }
   test_invalid();
   test_null_and_uninitialised();
   test_status_names();

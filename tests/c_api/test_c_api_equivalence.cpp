@@ -5,7 +5,15 @@
 ///   of src/quadctl_c.cpp);
 /// - quadctl_step() equals the C++ controller's VehicleState step bit for bit (every output
 ///   field and the status) over sequences of random states and references, for every kind and
-///   several configurations (the controllers' internal state evolves identically);
+///   several configurations (the controllers' internal state evolves identically), in both rotor
+///   layouts: QUADCTL_LAYOUT_PLUS against StateTransformationController<float> etc.,
+///   QUADCTL_LAYOUT_X against StateTransformationController<float, LayoutRotorMixer<float>>
+///   etc. built with x_layout(params);
+/// - quadctl_set_measured_rotor_speed() returns the C++ set_measured_rotor_speed()'s status for
+///   random, NaN and negative speeds, and the steps after it stay bit for bit equal;
+/// - the X layout flies quadctl::RigidBodyModel<double> whose input is x_layout's
+///   rotor_speeds_to_input (a hover from an offset, ESC speeds fed back);
+/// - unknown layouts, and a layout the vehicle cannot fly, fail with field "layout";
 /// - the NED/FRD conversions equal quadctl::from_ned_frd and friends;
 /// - init, step and reset do not allocate (counting global operator new);
 /// - validation messages arrive complete (the longest field name fits its buffer).
@@ -14,7 +22,11 @@
 #include <quadctl/control/cascade_controller.hpp>
 #include <quadctl/control/geometric_controller.hpp>
 #include <quadctl/geometry/frames.hpp>
+#include <quadctl/integration/rk4.hpp>
+#include <quadctl/model/rigid_body_model.hpp>
 #include <quadctl/paper/small_angle_law.hpp>
+#include <quadctl/vehicle/rotor_layout.hpp>
+#include <quadctl/vehicle/rotor_mixer.hpp>
 
 #include <gtest/gtest.h>
 
@@ -143,6 +155,7 @@ TEST(CApiDefaults, EveryKindEqualsTheCppDefaults) {
     std::memset(&c, 0xff, sizeof c);
     ASSERT_EQ(quadctl_config_default(kind, &c), QUADCTL_OK);
     EXPECT_EQ(c.kind, kind);
+    EXPECT_EQ(c.layout, QUADCTL_LAYOUT_PLUS);
     expect_cascade_equal(c, cascade);
     expect_geometric_gains_equal(c, geometric.gains);
     if (kind == QUADCTL_KIND_GEOMETRIC) {
@@ -160,7 +173,9 @@ TEST(CApiDefaults, FlightPresetEqualsForFlight) {
   for (std::int32_t kind = 0; kind < QUADCTL_KIND_COUNT; ++kind) {
     SCOPED_TRACE(kind);
     quadctl_config c;
+    std::memset(&c, 0xff, sizeof c);
     ASSERT_EQ(quadctl_config_flight(kind, &c), QUADCTL_OK);
+    EXPECT_EQ(c.layout, QUADCTL_LAYOUT_PLUS);
     if (kind == QUADCTL_KIND_GEOMETRIC) {
       quadctl_config d;
       ASSERT_EQ(quadctl_config_default(kind, &d), QUADCTL_OK);
@@ -289,10 +304,13 @@ TrajectorySample<float> cpp_reference(const quadctl_reference& r) {
   return t;
 }
 
-/// Steps the C controller and the C++ one side by side, `steps` times: bit-equal outputs.
+/// Steps the C controller and the C++ one side by side, `steps` times: bit-equal outputs. With
+/// `measured`, before about one step in three both are given the same measured rotor speeds
+/// (random within the speed limits; now and then a NaN, an Inf or a negative one): the same
+/// status bits, and the steps stay equal.
 template <class Controller>
 void expect_bit_equal(Controller cpp, const quadctl_params& params, const quadctl_config& config,
-                      unsigned seed, int steps) {
+                      unsigned seed, int steps, bool measured = false) {
   quadctl_controller c;
   quadctl_validation v;
   ASSERT_EQ(quadctl_init(&c, &params, &config, &v), QUADCTL_OK) << v.field << ": " << v.problem;
@@ -306,12 +324,31 @@ void expect_bit_equal(Controller cpp, const quadctl_params& params, const quadct
   // estimates busy without every step saturating.
   in.reference(r);
   int errors = 0;
+  int measured_calls = 0;
+  int measured_refused = 0;
   for (int k = 0; k < steps; ++k) {
     in.state(s);
     if (k % 50 == 0) in.reference(r);
     if (k == steps / 2) {
       quadctl_reset(&c);
       cpp.reset();
+    }
+    if (measured && std::uniform_int_distribution<int>(0, 2)(in.rng) == 0) {
+      float speed[4];
+      for (float& w : speed)
+        w = std::uniform_real_distribution<float>(params.min_rotor_speed,
+                                                  params.max_rotor_speed)(in.rng);
+      const int special = std::uniform_int_distribution<int>(0, 19)(in.rng);
+      if (special == 0) speed[1] = std::numeric_limits<float>::quiet_NaN();
+      if (special == 1) speed[3] = -std::numeric_limits<float>::infinity();
+      if (special == 2) speed[0] = -1.0f;
+      if (special == 3) speed[2] = -0.0f;  // not negative: taken
+      const std::uint32_t got = quadctl_set_measured_rotor_speed(&c, speed);
+      const Status want =
+          cpp.set_measured_rotor_speed(Vector4<float>(speed[0], speed[1], speed[2], speed[3]));
+      ASSERT_EQ(got, want.bits()) << "measured speeds before step " << k;
+      ++measured_calls;
+      if (got != 0u) ++measured_refused;
     }
     const std::uint32_t status = quadctl_step(&c, &s, &r, &out);
     const Status cpp_status = cpp.step(cpp_state(s), cpp_reference(r), cpp_out);
@@ -329,6 +366,62 @@ void expect_bit_equal(Controller cpp, const quadctl_params& params, const quadct
   }
   EXPECT_GT(errors, 0) << "the special values should have reached the error paths";
   EXPECT_LT(errors, steps / 5);
+  if (measured) {
+    EXPECT_GT(measured_calls, steps / 5);
+    EXPECT_GT(measured_refused, 0) << "NaN, Inf and negative speeds should have been refused";
+    EXPECT_LT(measured_refused, measured_calls / 4);
+  }
+}
+
+using XMixer = LayoutRotorMixer<float>;
+
+/// Runs expect_bit_equal for `kind` in `layout` against the C++ controller of that kind with
+/// PlusRotorMixer (the "+" layout) or LayoutRotorMixer over x_layout(p) (the X layout).
+void expect_kind_bit_equal(std::int32_t kind, std::int32_t layout,
+                           const QuadrotorParameters<float>& p,
+                           const ControllerConfig<float>& cascade,
+                           const GeometricConfig<float>& geometric, const quadctl_params& params,
+                           const quadctl_config& config, unsigned seed, int steps,
+                           bool measured = false) {
+  const bool x = layout == QUADCTL_LAYOUT_X;
+  switch (kind) {
+    case QUADCTL_KIND_STATE_TRANSFORMATION:
+      if (x) {
+        expect_bit_equal(StateTransformationController<float, XMixer>(p, cascade, x_layout(p)),
+                         params, config, seed, steps, measured);
+      } else {
+        expect_bit_equal(StateTransformationController<float>(p, cascade), params, config, seed,
+                         steps, measured);
+      }
+      break;
+    case QUADCTL_KIND_SAA_PD:
+      if (x) {
+        expect_bit_equal(SmallAnglePdController<float, XMixer>(p, cascade, x_layout(p)), params,
+                         config, seed, steps, measured);
+      } else {
+        expect_bit_equal(SmallAnglePdController<float>(p, cascade), params, config, seed, steps,
+                         measured);
+      }
+      break;
+    case QUADCTL_KIND_GEOMETRIC:
+      if (x) {
+        expect_bit_equal(GeometricController<float, XMixer>(p, geometric, x_layout(p)), params,
+                         config, seed, steps, measured);
+      } else {
+        expect_bit_equal(GeometricController<float>(p, geometric), params, config, seed, steps,
+                         measured);
+      }
+      break;
+    default:
+      if (x) {
+        expect_bit_equal(StateTransformationSo3Controller<float, XMixer>(p, cascade, x_layout(p)),
+                         params, config, seed, steps, measured);
+      } else {
+        expect_bit_equal(StateTransformationSo3Controller<float>(p, cascade), params, config, seed,
+                         steps, measured);
+      }
+      break;
+  }
 }
 
 struct Variant {
@@ -352,40 +445,56 @@ TEST(CApiStep, BitForBitWithTheCppControllers) {
   unsigned seed = 1;
   for (const Variant& variant : variants) {
     for (std::int32_t kind = 0; kind < QUADCTL_KIND_COUNT; ++kind) {
-      SCOPED_TRACE(std::string(variant.name) + ", kind " + std::to_string(kind));
-      quadctl_config config;
-      ASSERT_EQ(variant.flight ? quadctl_config_flight(kind, &config)
-                               : quadctl_config_default(kind, &config),
-                QUADCTL_OK);
-      config.derivatives = variant.derivatives;
-      config.torque_mapping = variant.torque_mapping;
-      config.control_period = 0.002f;
-      config.limits.max_reference_tilt = 0.9f;  // not the default: the copy must carry it
-      ControllerConfig<float> cascade =
-          variant.flight ? ControllerConfig<float>::for_flight() : ControllerConfig<float>{};
-      cascade.derivatives = static_cast<ReferenceDerivatives>(variant.derivatives);
-      cascade.torque_mapping = static_cast<TorqueMapping>(variant.torque_mapping);
-      cascade.control_period = 0.002f;
-      cascade.limits.max_reference_tilt = 0.9f;
-      GeometricConfig<float> geometric;
-      geometric.control_period = 0.002f;
-      geometric.limits.max_reference_tilt = 0.9f;
-      ++seed;
-      switch (kind) {
-        case QUADCTL_KIND_STATE_TRANSFORMATION:
-          expect_bit_equal(StateTransformationController<float>(p, cascade), params, config, seed,
-                           3000);
-          break;
-        case QUADCTL_KIND_SAA_PD:
-          expect_bit_equal(SmallAnglePdController<float>(p, cascade), params, config, seed, 3000);
-          break;
-        case QUADCTL_KIND_GEOMETRIC:
-          expect_bit_equal(GeometricController<float>(p, geometric), params, config, seed, 3000);
-          break;
-        default:
-          expect_bit_equal(StateTransformationSo3Controller<float>(p, cascade), params, config,
-                           seed, 3000);
-          break;
+      for (std::int32_t layout = 0; layout < QUADCTL_LAYOUT_COUNT; ++layout) {
+        SCOPED_TRACE(std::string(variant.name) + ", kind " + std::to_string(kind) + ", layout " +
+                     std::to_string(layout));
+        quadctl_config config;
+        ASSERT_EQ(variant.flight ? quadctl_config_flight(kind, &config)
+                                 : quadctl_config_default(kind, &config),
+                  QUADCTL_OK);
+        config.layout = layout;
+        config.derivatives = variant.derivatives;
+        config.torque_mapping = variant.torque_mapping;
+        config.control_period = 0.002f;
+        config.limits.max_reference_tilt = 0.9f;  // not the default: the copy must carry it
+        ControllerConfig<float> cascade =
+            variant.flight ? ControllerConfig<float>::for_flight() : ControllerConfig<float>{};
+        cascade.derivatives = static_cast<ReferenceDerivatives>(variant.derivatives);
+        cascade.torque_mapping = static_cast<TorqueMapping>(variant.torque_mapping);
+        cascade.control_period = 0.002f;
+        cascade.limits.max_reference_tilt = 0.9f;
+        GeometricConfig<float> geometric;
+        geometric.control_period = 0.002f;
+        geometric.limits.max_reference_tilt = 0.9f;
+        ++seed;
+        expect_kind_bit_equal(kind, layout, p, cascade, geometric, params, config, seed, 3000);
+      }
+    }
+  }
+}
+
+TEST(CApiStep, MeasuredRotorSpeedsBitForBitWithTheCppControllers) {
+  // A rotor inertia large enough for Omega_r to matter in the gyroscopic terms.
+  quadctl_params params;
+  quadctl_params_default(&params);
+  params.rotor_inertia = 1e-4f;
+  QuadrotorParameters<float> p;
+  p.rotor_inertia = 1e-4f;
+  unsigned seed = 500;
+  for (const bool flight : {false, true}) {
+    for (std::int32_t kind = 0; kind < QUADCTL_KIND_COUNT; ++kind) {
+      for (std::int32_t layout = 0; layout < QUADCTL_LAYOUT_COUNT; ++layout) {
+        SCOPED_TRACE(std::string(flight ? "flight preset" : "defaults") + ", kind " +
+                     std::to_string(kind) + ", layout " + std::to_string(layout));
+        quadctl_config config;
+        ASSERT_EQ(
+            flight ? quadctl_config_flight(kind, &config) : quadctl_config_default(kind, &config),
+            QUADCTL_OK);
+        config.layout = layout;
+        const ControllerConfig<float> cascade =
+            flight ? ControllerConfig<float>::for_flight() : ControllerConfig<float>{};
+        expect_kind_bit_equal(kind, layout, p, cascade, GeometricConfig<float>{}, params, config,
+                              ++seed, 2000, true);
       }
     }
   }
@@ -427,6 +536,10 @@ TEST(CApiStep, NonDefaultGainsReachTheController) {
   c.estimation.torque_observer_bandwidth = 15.0f;
   c.control_period = 0.004f;
   expect_bit_equal(StateTransformationController<float>(p, c), params, config, 99, 2000);
+  // The X layout's allocator is built from the changed parameters.
+  config.layout = QUADCTL_LAYOUT_X;
+  expect_bit_equal(StateTransformationController<float, XMixer>(p, c, x_layout(p)), params, config,
+                   100, 2000, true);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -501,17 +614,21 @@ TEST(CApiFlight, InitStepResetDoNotAllocate) {
   probe::g_allocations = 0;
   probe::g_counting = true;
   for (std::int32_t kind = 0; kind < QUADCTL_KIND_COUNT; ++kind) {
-    quadctl_config config;
-    quadctl_config_flight(kind, &config);
-    quadctl_validation v;
-    quadctl_init(&c, &params, &config, &v);
-    for (int k = 0; k < 500; ++k) {
-      in.state(s);
-      quadctl_step(&c, &s, &r, &out);
+    for (std::int32_t layout = 0; layout < QUADCTL_LAYOUT_COUNT; ++layout) {
+      quadctl_config config;
+      quadctl_config_flight(kind, &config);
+      config.layout = layout;
+      quadctl_validation v;
+      quadctl_init(&c, &params, &config, &v);
+      for (int k = 0; k < 500; ++k) {
+        in.state(s);
+        quadctl_set_measured_rotor_speed(&c, out.rotor_speed);
+        quadctl_step(&c, &s, &r, &out);
+      }
+      quadctl_reset(&c);
+      quadctl_step(&c, nullptr, &r, &out);
+      quadctl_step(nullptr, &s, &r, &out);
     }
-    quadctl_reset(&c);
-    quadctl_step(&c, nullptr, &r, &out);
-    quadctl_step(nullptr, &s, &r, &out);
   }
   params.mass = 0.0f;
   quadctl_config config;
@@ -551,9 +668,168 @@ TEST(CApiValidation, LongestNamesArriveWhole) {
   EXPECT_STREQ(v.problem, validate(g).problem);
 }
 
+TEST(CApiValidation, UnknownLayoutsAreRefused) {
+  quadctl_params params;
+  quadctl_params_default(&params);
+  RandomInputs in(11);
+  quadctl_state s;
+  quadctl_reference r;
+  in.state(s);
+  in.reference(r);
+  for (std::int32_t kind = 0; kind < QUADCTL_KIND_COUNT; ++kind) {
+    for (const std::int32_t layout :
+         {QUADCTL_LAYOUT_COUNT, -1, 7, std::numeric_limits<std::int32_t>::min(),
+          std::numeric_limits<std::int32_t>::max()}) {
+      SCOPED_TRACE("kind " + std::to_string(kind) + ", layout " + std::to_string(layout));
+      quadctl_config config;
+      quadctl_config_default(kind, &config);
+      config.layout = layout;
+      quadctl_controller c;
+      quadctl_validation v;
+      EXPECT_EQ(quadctl_init(&c, &params, &config, &v), QUADCTL_ERROR_INVALID_CONFIG);
+      EXPECT_EQ(v.ok, 0);
+      EXPECT_STREQ(v.field, "layout");
+      EXPECT_STREQ(v.problem, "unknown rotor layout (QUADCTL_LAYOUT_*)");
+      EXPECT_EQ(quadctl_kind(&c), -1);
+      EXPECT_EQ(quadctl_layout(&c), -1);
+      quadctl_output out;
+      EXPECT_EQ(quadctl_step(&c, &s, &r, &out), QUADCTL_STATUS_INVALID_CONFIGURATION);
+      for (const float w : out.rotor_speed) EXPECT_EQ(w, 0.0f);
+      const float speed[4] = {400.0f, 400.0f, 400.0f, 400.0f};
+      EXPECT_EQ(quadctl_set_measured_rotor_speed(&c, speed), QUADCTL_STATUS_INVALID_CONFIGURATION);
+    }
+  }
+}
+
+TEST(CApiValidation, ALayoutTheVehicleCannotFlyNamesTheLayout) {
+  // Valid parameters (the "+" layout flies them) whose X allocator is unusable: an arm so long
+  // that the rows of its effectiveness matrix overflow. The mixer's own field and problem
+  // follow "layout".
+  quadctl_params params;
+  quadctl_params_default(&params);
+  params.arm_length = 7.5e32f;
+  QuadrotorParameters<float> p;
+  p.arm_length = 7.5e32f;
+  ASSERT_TRUE(validate(p).ok);
+  const LayoutRotorMixer<float> mixer(p, x_layout(p));
+  ASSERT_FALSE(mixer.validation().ok);
+  quadctl_config config;
+  quadctl_config_default(QUADCTL_KIND_STATE_TRANSFORMATION, &config);
+  quadctl_controller c;
+  quadctl_validation v;
+  EXPECT_EQ(quadctl_init(&c, &params, &config, &v), QUADCTL_OK) << v.field << ": " << v.problem;
+  config.layout = QUADCTL_LAYOUT_X;
+  EXPECT_EQ(quadctl_init(&c, &params, &config, &v), QUADCTL_ERROR_INVALID_CONFIG);
+  EXPECT_STREQ(v.field, "layout");
+  EXPECT_EQ(std::string(v.problem),
+            std::string(mixer.validation().field) + ": " + mixer.validation().problem);
+  EXPECT_EQ(quadctl_kind(&c), QUADCTL_KIND_STATE_TRANSFORMATION);
+  EXPECT_EQ(quadctl_layout(&c), QUADCTL_LAYOUT_X);
+  quadctl_state s;
+  std::memset(&s, 0, sizeof s);
+  s.attitude[0] = 1.0f;
+  quadctl_reference r;
+  std::memset(&r, 0, sizeof r);
+  quadctl_output out;
+  EXPECT_EQ(quadctl_step(&c, &s, &r, &out), QUADCTL_STATUS_INVALID_CONFIGURATION);
+  for (const float w : out.rotor_speed) EXPECT_EQ(w, 0.0f);
+  // A problem text longer than the buffer is truncated, NUL-terminated.
+  EXPECT_LT(std::strlen(v.problem), sizeof v.problem);
+}
+
+TEST(CApiFlight, XLayoutHoversTheRigidBodyOfAnXFrame) {
+  // quadctl::RigidBodyModel<double> (RK4, 2 ms, speeds held) driven through x_layout's
+  // rotor_speeds_to_input: the X numbering of the C API's rotor speeds is the plant's. Released
+  // 2.9 mm off and 1 degree rolled, the flight preset hovers within 1 mm after 2 s; the ESC
+  // speeds (the commanded ones, rounded to 0.1 rad/s) are fed back before every step.
+  quadctl_params params;
+  quadctl_params_default(&params);
+  quadctl_config config;
+  ASSERT_EQ(quadctl_config_flight(QUADCTL_KIND_STATE_TRANSFORMATION, &config), QUADCTL_OK);
+  config.layout = QUADCTL_LAYOUT_X;
+  config.control_period = 0.002f;
+  quadctl_controller c;
+  quadctl_validation v;
+  ASSERT_EQ(quadctl_init(&c, &params, &config, &v), QUADCTL_OK) << v.field << ": " << v.problem;
+  const QuadrotorParameters<double> pd;
+  const RotorLayout<double, 4> plant_rotors = x_layout(pd);
+  const RigidBodyModel<double> plant(pd);
+  RigidBodyState<double> x;
+  const Vector3<double> target(0.0, 0.0, 1.0);
+  x.position = target + Vector3<double>(0.002, -0.0015, 0.0015);
+  x.euler = Vector3<double>(0.0175, 0.0, 0.0);
+  x.body_rate = Vector3<double>(0.0, 0.0, 0.05);
+  quadctl_reference r;
+  std::memset(&r, 0, sizeof r);
+  r.position[2] = 1.0f;
+  quadctl_output out;
+  std::uint32_t seen = 0u;
+  for (int k = 0; k < 1000; ++k) {
+    VehicleState<double> vs;
+    ASSERT_TRUE(from_rigid_body_state(x, vs).valid);
+    quadctl_state s;
+    s.attitude[0] = static_cast<float>(vs.attitude.w());
+    s.attitude[1] = static_cast<float>(vs.attitude.x());
+    s.attitude[2] = static_cast<float>(vs.attitude.y());
+    s.attitude[3] = static_cast<float>(vs.attitude.z());
+    for (int i = 0; i < 3; ++i) {
+      s.position[i] = static_cast<float>(vs.position(i));
+      s.velocity[i] = static_cast<float>(vs.velocity(i));
+      s.body_rate[i] = static_cast<float>(vs.body_rate(i));
+    }
+    if (k > 0) {
+      float esc[4];
+      for (int i = 0; i < 4; ++i) esc[i] = std::round(out.rotor_speed[i] * 10.0f) / 10.0f;
+      seen |= quadctl_set_measured_rotor_speed(&c, esc);
+    }
+    seen |= quadctl_step(&c, &s, &r, &out);
+    RotorVector<double, 4> speed;
+    for (int i = 0; i < 4; ++i) speed(i) = static_cast<double>(out.rotor_speed[i]);
+    const PlantInput<double> in = rotor_speeds_to_input(plant_rotors, speed);
+    x = rk4_step([&](double, const RigidBodyState<double>& z) { return plant.derivative(z, in); },
+                 0.0, x, 0.002);
+    ASSERT_TRUE(RigidBodyModel<double>::in_domain(x)) << "step " << k;
+  }
+  EXPECT_FALSE(QUADCTL_STATUS_IS_ERROR(seen)) << quadctl_status_name(seen);
+  EXPECT_LT((x.position - target).norm(), 1e-3) << "final position error [m]";
+  EXPECT_LT(std::abs(x.euler.x()) + std::abs(x.euler.y()), 1e-3) << "level at the end";
+}
+
 TEST(CApiStorage, SizeAndAlignment) {
   EXPECT_EQ(sizeof(quadctl_controller), static_cast<std::size_t>(QUADCTL_CONTROLLER_STORAGE_SIZE));
-  EXPECT_GE(alignof(quadctl_controller), alignof(StateTransformationController<float>));
+  // The C API's controllers hold both mixers (PlusRotorMixer and LayoutRotorMixer, and which
+  // one is used): each fits with the C API's 12-byte header and the padding that aligns it
+  // inside the storage (its alignment, 16, may exceed the storage's: 8 on 32-bit ARM).
+  constexpr std::size_t align = alignof(StateTransformationController<float, XMixer>);
+  for (const std::size_t size :
+       {sizeof(StateTransformationController<float, XMixer>),
+        sizeof(SmallAnglePdController<float, XMixer>), sizeof(GeometricController<float, XMixer>),
+        sizeof(StateTransformationSo3Controller<float, XMixer>)}) {
+    const std::size_t with_both_mixers = size + sizeof(PlusRotorMixer<float>) + align;
+    EXPECT_LE(12u + (align - 1u) + with_both_mixers,
+              static_cast<std::size_t>(QUADCTL_CONTROLLER_STORAGE_SIZE));
+  }
+  // Storage placed anywhere aligned for the header (4 bytes) works: the controller is aligned
+  // inside it.
+  {
+    alignas(16) static unsigned char raw4[sizeof(quadctl_controller) + 16];
+    quadctl_controller* at4 = reinterpret_cast<quadctl_controller*>(raw4 + 4);
+    quadctl_params params;
+    quadctl_params_default(&params);
+    quadctl_config config;
+    quadctl_config_flight(QUADCTL_KIND_STATE_TRANSFORMATION, &config);
+    config.layout = QUADCTL_LAYOUT_X;
+    quadctl_validation v;
+    EXPECT_EQ(quadctl_init(at4, &params, &config, &v), QUADCTL_OK);
+    quadctl_state s;
+    std::memset(&s, 0, sizeof s);
+    s.attitude[0] = 1.0f;
+    quadctl_reference r;
+    std::memset(&r, 0, sizeof r);
+    quadctl_output out;
+    EXPECT_EQ(quadctl_step(at4, &s, &r, &out), 0u);
+    EXPECT_NEAR(out.achieved_input[0], params.mass * params.gravity, 1e-4f);
+  }
   // A misaligned storage is refused, and stepping it is safe.
   alignas(16) static unsigned char raw[sizeof(quadctl_controller) + 16];
   quadctl_controller* shifted = reinterpret_cast<quadctl_controller*>(raw + 1);

@@ -2,13 +2,17 @@
 /// The firmware example (examples/firmware, compiled as C99) on the host, against the
 /// Newton-Euler rigid body (quadctl::RigidBodyModel<double>, RK4 over each 2 ms period with the
 /// rotor speeds held): its self-test, a 2 s hover at 500 Hz from a small offset (error below
-/// 1 mm at the end), a short circle, and its handling of NULL inputs and skipped ticks.
+/// 1 mm at the end), a short circle, ESC speed telemetry fed back, and its handling of NULL
+/// inputs and skipped ticks. Built twice: with the firmware's default "+" layout (plant input
+/// from vehicle/rotor_map.hpp) and with -DFIRMWARE_LAYOUT=QUADCTL_LAYOUT_X (tests prefixed
+/// c_api.x.; plant input from x_layout's rotor_speeds_to_input, an X frame).
 #include "firmware_controller.h"
 
 #include <quadctl/geometry/rotation.hpp>
 #include <quadctl/integration/rk4.hpp>
 #include <quadctl/model/rigid_body_model.hpp>
 #include <quadctl/trajectory/ascending_circle.hpp>
+#include <quadctl/vehicle/rotor_layout.hpp>
 #include <quadctl/vehicle/rotor_map.hpp>
 
 #include <gtest/gtest.h>
@@ -67,7 +71,11 @@ struct Vehicle {
   void fly(const fw_motors& m) {
     Vector4<double> speed;
     for (int i = 0; i < 4; ++i) speed(i) = static_cast<double>(m.rotor_speed[i]);
+#if FIRMWARE_LAYOUT == QUADCTL_LAYOUT_X
+    const PlantInput<double> in = rotor_speeds_to_input(x_layout(params), speed);
+#else
     const PlantInput<double> in = rotor_speeds_to_input(params, speed);
+#endif
     x = rk4_step([&](double, const RigidBodyState<double>& s) { return plant.derivative(s, in); },
                  0.0, x, kPeriod);
   }
@@ -172,6 +180,42 @@ TEST(Firmware, FliesAShortCircle) {
   EXPECT_LT(late_max_error, 0.001) << "largest position error after 2 s [m]";
   RecordProperty("max_error_mm", std::to_string(max_error * 1e3));
   RecordProperty("late_max_error_mm", std::to_string(late_max_error * 1e3));
+}
+
+TEST(Firmware, HoversWithEscSpeedTelemetry) {
+  // The same hover with the ESCs reporting the speeds they run at (the commanded ones, to
+  // 1 rad/s) before each step, and one broken report (NaN) that is refused and counted.
+  controller_init();
+  ASSERT_EQ(controller_test(), 1);
+  Vehicle v;
+  const Vector3<double> target(0.0, 0.0, 1.0);
+  v.x.position = target + Vector3<double>(0.002, -0.0015, 0.0015);
+  v.x.euler = Vector3<double>(0.0175, 0.0, 0.0);
+  TrajectorySample<double> ref;
+  ref.position = target;
+  const fw_setpoint sp = setpoint_of(ref);
+  fw_motors m;
+  std::memset(&m, 0, sizeof m);
+  const fw_telemetry* t = controller_telemetry();
+  for (int k = 0; k < 2 * FIRMWARE_CONTROL_RATE_HZ; ++k) {
+    float esc[4];
+    for (int i = 0; i < 4; ++i) esc[i] = std::round(m.rotor_speed[i]);
+    if (k == 100) esc[2] = std::nanf("");
+    if (k > 0) controller_esc_speeds(esc);
+    const fw_sensors s = v.sensors();
+    controller_step(static_cast<std::uint32_t>(k), &s, &sp, &m);
+    if (k == 100) {
+      EXPECT_EQ(t->esc_status, QUADCTL_STATUS_NON_FINITE_STATE);
+    } else if (k > 0) {
+      ASSERT_EQ(t->esc_status, 0u) << "step " << k;
+    }
+    ASSERT_EQ(m.enabled, 1u) << "step " << k;
+    v.fly(m);
+  }
+  EXPECT_EQ(t->esc_refused, 1u);
+  EXPECT_FALSE(QUADCTL_STATUS_IS_ERROR(t->status_seen)) << quadctl_status_name(t->status_seen);
+  EXPECT_LT((v.x.position - target).norm(), 1e-3) << "final position error [m]";
+  controller_esc_speeds(nullptr);  // ignored
 }
 
 TEST(Firmware, NullInputsAndSkippedTicks) {

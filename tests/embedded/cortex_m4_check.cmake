@@ -100,6 +100,13 @@ foreach(image IN ITEMS c_api_firmware c_api_firmware_st)
 endforeach()
 set(a c_api_firmware)
 set(b c_api_firmware_st)
+# The storage size as the header defines it (the RAM row names it).
+file(STRINGS "${SOURCE_DIR}/include/quadctl/c/quadctl_c.h" storage_line
+     REGEX "^#define QUADCTL_CONTROLLER_STORAGE_SIZE [0-9]+")
+if(NOT storage_line MATCHES "([0-9]+)$")
+  message(FATAL_ERROR "embedded: no QUADCTL_CONTROLLER_STORAGE_SIZE in quadctl_c.h")
+endif()
+quadctl_figures_thousands(storage ${CMAKE_MATCH_1})
 set(c_api_body "| Cortex-M4F image of the C API with the firmware example (`-Os`), bytes | every kind | state transformation only |
 |---|---:|---:|
 | C API code: `src/quadctl_c.cpp` (quadctl, Eigen) | ${${a}_c_api} | ${${b}_c_api} |
@@ -107,7 +114,7 @@ set(c_api_body "| Cortex-M4F image of the C API with the firmware example (`-Os`
 | test loop and startup: `tests/embedded/c_api_firmware.c` | ${${a}_loop} | ${${b}_loop} |
 | libm, libc (newlib-nano) | ${${a}_library} | ${${b}_library} |
 | image `.text` (code and constants) | ${${a}_text} | ${${b}_text} |
-| RAM `.data` + `.bss` (of which the controller storage 1,024) | ${${a}_ram} | ${${b}_ram} |
+| RAM `.data` + `.bss` (of which the controller storage ${storage}) | ${${a}_ram} | ${${b}_ram} |
 
 Referenced in either image: double-precision soft-float helpers, heap functions (`malloc`, `free`, `_sbrk`, `operator new`/`delete`), exception or RTTI machinery (`__cxa_*`, `_Unwind_*`, personality routines, typeinfo): **none**.
 ")

@@ -14,8 +14,17 @@
  *   y left, z up), thrust along body +z. For PX4's NED/FRD use quadctl_state_from_ned_frd()
  *   and quadctl_reference_from_ned().
  * - Attitude: Hamilton unit quaternion (w, x, y, z), body -> world (need not be normalised).
- * - Rotor speeds in the "+" layout: rotor 1 at +y, 2 at -x, 3 at -y, 4 at +x; rotors 1 and 3
- *   spin clockwise seen from above, 2 and 4 counter-clockwise (vehicle/rotor_map.hpp).
+ * - Rotor speeds [rad/s] (quadctl_output.rotor_speed, quadctl_set_measured_rotor_speed()) are
+ *   numbered as the configuration's layout (quadctl_config.layout; vehicle/rotor_layout.hpp),
+ *   seen from above, body FLU, arm length l:
+ *   QUADCTL_LAYOUT_PLUS (default), the library's "+": rotor 1 at (0, +l) (left), 2 at (-l, 0)
+ *   (rear), 3 at (0, -l) (right), 4 at (+l, 0) (front); 1 and 3 spin clockwise seen from
+ *   above, 2 and 4 counter-clockwise (vehicle/rotor_map.hpp).
+ *   QUADCTL_LAYOUT_X, PX4's quadrotor X numbering, rotors at (+-l/sqrt 2, +-l/sqrt 2): rotor 1
+ *   front right, 2 rear left, 3 front left, 4 rear right; 1 and 2 spin counter-clockwise seen
+ *   from above, 3 and 4 clockwise (quadctl::x_layout).
+ * - Omega_r (quadctl_output.omega_r) = sum of spin_i Omega_i, spin +1 counter-clockwise seen
+ *   from above: -O1 + O2 - O3 + O4 ("+"), O1 + O2 - O3 - O4 (X).
  *
  * Guarantees: every output is finite for every input; a NULL pointer is reported (an error
  * code, or QUADCTL_STATUS_INVALID_ARGUMENT), never dereferenced.
@@ -117,6 +126,14 @@ typedef struct quadctl_params {
 #define QUADCTL_KIND_STATE_TRANSFORMATION_SO3 3 /**< StateTransformationSo3Controller */
 #define QUADCTL_KIND_COUNT 4
 
+/** Rotor layouts (quadctl_config.layout): where the rotors are and how rotor_speed is numbered
+ * (the convention block above; quadctl::QuadrotorFrame, whose values these are). A build of
+ * src/quadctl_c.cpp with -DQUADCTL_C_ENABLE_LAYOUT_X=0 leaves the X layout out (less code,
+ * docs/c-api.md K1); quadctl_init() then refuses it (field "layout"). */
+#define QUADCTL_LAYOUT_PLUS 0 /**< the library's "+" (PlusRotorMixer, the closed-form map) */
+#define QUADCTL_LAYOUT_X 1    /**< quadrotor X, PX4's numbering (LayoutRotorMixer, x_layout) */
+#define QUADCTL_LAYOUT_COUNT 2
+
 /** Reference-angle derivatives (quadctl::ReferenceDerivatives). */
 #define QUADCTL_DERIVATIVES_ANALYTIC 0
 #define QUADCTL_DERIVATIVES_COMMAND_FILTER 1
@@ -189,11 +206,13 @@ typedef struct quadctl_estimation {
 } quadctl_estimation;
 
 /** Everything a controller needs besides the vehicle parameters. Which fields a kind uses:
- * cascade kinds (state transformation, SAA PD, state transformation + SO(3)): gains, pd (SAA
- * only), limits, derivatives, torque_mapping (Euler attitude law only), filter_natural_frequency,
- * control_period, estimation. Geometric: geometric_gains, limits, control_period. */
+ * every kind: layout. Cascade kinds (state transformation, SAA PD, state transformation +
+ * SO(3)): gains, pd (SAA only), limits, derivatives, torque_mapping (Euler attitude law only),
+ * filter_natural_frequency, control_period, estimation. Geometric: geometric_gains, limits,
+ * control_period. */
 typedef struct quadctl_config {
   int32_t kind;                            /**< QUADCTL_KIND_* */
+  int32_t layout;                          /**< QUADCTL_LAYOUT_* (default QUADCTL_LAYOUT_PLUS) */
   quadctl_backstepping_gains gains;        /**< cascade kinds */
   quadctl_pd_gains pd;                     /**< QUADCTL_KIND_SAA_PD */
   quadctl_geometric_gains geometric_gains; /**< QUADCTL_KIND_GEOMETRIC */
@@ -244,7 +263,7 @@ typedef struct quadctl_tracking_errors {
 typedef struct quadctl_output {
   float achieved_input[4];        /**< (u1 [N], u2, u3, u4 [N m]) the rotor speeds give */
   float requested_input[4];       /**< (u1..u4) the laws asked for, before saturation */
-  float rotor_speed[4];           /**< rotor speeds to command, "+" layout [rad/s] */
+  float rotor_speed[4];           /**< rotor speeds to command, config.layout's numbering [rad/s] */
   float omega_r;                  /**< signed sum of the rotor speeds about body +z [rad/s] */
   float reference_euler[3];       /**< (phi_d, theta_d, psi_d), ZYX [rad] */
   float reference_euler_rate[3];  /**< [rad/s] */
@@ -256,8 +275,8 @@ typedef struct quadctl_output {
 } quadctl_output;
 
 /** What validation found: `field` names the first offending field (as the C structs spell
- * it, e.g. "mass", "gains.k1", "limits.max_reference_tilt", "kind"), `problem` says what is
- * wrong. Both NUL-terminated (truncated to the buffers if ever longer). */
+ * it, e.g. "mass", "gains.k1", "limits.max_reference_tilt", "kind", "layout"), `problem` says what
+ * is wrong. Both NUL-terminated (truncated to the buffers if ever longer). */
 #define QUADCTL_VALIDATION_FIELD_SIZE 64
 #define QUADCTL_VALIDATION_PROBLEM_SIZE 160
 typedef struct quadctl_validation {
@@ -273,7 +292,7 @@ typedef struct quadctl_validation {
  * initialise each one with quadctl_init(). A zero-initialised (static) controller that was
  * never initialised is reported by quadctl_step() as QUADCTL_STATUS_INVALID_ARGUMENT. */
 
-#define QUADCTL_CONTROLLER_STORAGE_SIZE 1024
+#define QUADCTL_CONTROLLER_STORAGE_SIZE 2048
 
 typedef struct quadctl_controller {
   union {
@@ -292,8 +311,9 @@ typedef struct quadctl_controller {
 void quadctl_params_default(quadctl_params* out) QUADCTL_C_NOEXCEPT;
 
 /** The C++ defaults of every field for controller `kind` (ControllerConfig<float>{} and
- * GeometricConfig<float>{}), kind set. Returns QUADCTL_OK, QUADCTL_ERROR_NULL_ARGUMENT, or
- * QUADCTL_ERROR_INVALID_CONFIG for an unknown kind (the fields are filled all the same). */
+ * GeometricConfig<float>{}), kind set, layout QUADCTL_LAYOUT_PLUS. Returns QUADCTL_OK,
+ * QUADCTL_ERROR_NULL_ARGUMENT, or QUADCTL_ERROR_INVALID_CONFIG for an unknown kind (the fields are
+ * filled all the same). */
 int quadctl_config_default(int32_t kind, quadctl_config* out) QUADCTL_C_NOEXCEPT;
 
 /** The flight preset (ControllerConfig<float>::for_flight(): rigid-body torque mapping,
@@ -302,8 +322,10 @@ int quadctl_config_default(int32_t kind, quadctl_config* out) QUADCTL_C_NOEXCEPT
  * Set control_period to the firmware's period afterwards. */
 int quadctl_config_flight(int32_t kind, quadctl_config* out) QUADCTL_C_NOEXCEPT;
 
-/** Constructs the controller of config->kind in `controller` (placement, no heap) after
- * validating the parameters, then the configuration (for the vehicle). Returns QUADCTL_OK or a
+/** Constructs the controller of config->kind with the rotors of config->layout in `controller`
+ * (placement, no heap) after validating the kind and the layout (unknown or not compiled in:
+ * QUADCTL_ERROR_INVALID_CONFIG, field "kind" or "layout"), the parameters, then the
+ * configuration (for the vehicle), then the layout for the vehicle. Returns QUADCTL_OK or a
  * negative QUADCTL_ERROR_*; `validation` (may be NULL) receives the first failing field and its
  * problem. After any failure the controller is still safe to step: every step then returns
  * QUADCTL_STATUS_INVALID_CONFIGURATION with zero rotor speeds. May be called again to
@@ -311,8 +333,9 @@ int quadctl_config_flight(int32_t kind, quadctl_config* out) QUADCTL_C_NOEXCEPT;
 int quadctl_init(quadctl_controller* controller, const quadctl_params* params,
                  const quadctl_config* config, quadctl_validation* validation) QUADCTL_C_NOEXCEPT;
 
-/** Forgets the controller's internal state (command filter, last rotor speeds, disturbance
- * estimates): call before a new flight. No effect on an uninitialised controller or NULL. */
+/** Forgets the controller's internal state (command filter, last rotor speeds or measured ones,
+ * disturbance estimates): call before a new flight. No effect on an uninitialised controller or
+ * NULL. */
 void quadctl_reset(quadctl_controller* controller) QUADCTL_C_NOEXCEPT;
 
 /** One control step; call it every quadctl_control_period() seconds. Writes `output` (when
@@ -324,6 +347,18 @@ uint32_t quadctl_step(quadctl_controller* controller, const quadctl_state* state
                       const quadctl_reference* reference,
                       quadctl_output* output) QUADCTL_C_NOEXCEPT;
 
+/** Rotor speeds measured by the ESCs [rad/s], in the layout's numbering (config->layout):
+ * the next quadctl_step() takes its Omega_r (the gyroscopic terms) from them instead of from the
+ * last command; the step after uses its predecessor's command again unless this is called
+ * again (call it before each step with the latest ESC telemetry). quadctl_reset() forgets it.
+ * Returns the status bits: 0 when taken; QUADCTL_STATUS_NON_FINITE_STATE for a NaN or Inf
+ * speed, QUADCTL_STATUS_INVALID_CONFIGURATION for a negative one (both ignored: the last
+ * command stays in use); QUADCTL_STATUS_INVALID_ARGUMENT for a NULL `speed` or a NULL or
+ * uninitialised controller (nothing done), QUADCTL_STATUS_INVALID_CONFIGURATION for a
+ * controller whose quadctl_init() failed before construction. */
+uint32_t quadctl_set_measured_rotor_speed(quadctl_controller* controller,
+                                          const float speed[4]) QUADCTL_C_NOEXCEPT;
+
 /** The controller's control period [s] (config->control_period); 0 for NULL or an
  * uninitialised controller. */
 float quadctl_control_period(const quadctl_controller* controller) QUADCTL_C_NOEXCEPT;
@@ -331,6 +366,9 @@ float quadctl_control_period(const quadctl_controller* controller) QUADCTL_C_NOE
 /** The controller kind (QUADCTL_KIND_*), or -1 for NULL, an uninitialised controller or one
  * whose initialisation failed before construction. */
 int32_t quadctl_kind(const quadctl_controller* controller) QUADCTL_C_NOEXCEPT;
+
+/** The rotor layout (QUADCTL_LAYOUT_*), or -1 when quadctl_kind() is -1. */
+int32_t quadctl_layout(const quadctl_controller* controller) QUADCTL_C_NOEXCEPT;
 
 /** Short stable name of one status bit ("thrust_saturated", ..., "invalid_argument"); "ok"
  * for 0; "unknown" for anything that is not exactly one known bit. Static strings. */
