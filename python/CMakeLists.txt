@@ -50,7 +50,8 @@ message(STATUS "quadctl: Python module for ${Python3_EXECUTABLE} (${Python3_VERS
 set(QUADCTL_PYTHON_DIR "${CMAKE_CURRENT_BINARY_DIR}")
 set(quadctl_package_dir "${QUADCTL_PYTHON_DIR}/quadctl")
 
-# A few translation units, to bound the compiler's memory (about 2 GB for the largest).
+# A few translation units, to bound the compiler's memory (about 3.6 GB for the largest,
+# bind_types.cpp, with GCC -O2 -g).
 pybind11_add_module(
   quadctl_python MODULE NO_EXTRAS src/module.cpp src/bind_core.cpp src/bind_types.cpp
   src/bind_control.cpp src/bind_simulate.cpp)

@@ -1,8 +1,9 @@
 """quadctl: quadrotor position control with the state transformation technique.
 
 The Python face of the C++17 header library (double precision): parameters and configurations,
-the four controllers, the rotor layouts, both plants, faults, trajectories, and simulate() /
-monte_carlo(), which run the closed loop entirely in C++ and return numpy arrays.
+the four controllers (on the "+" or the X frame), the rotor layouts, both plants, faults,
+trajectories, the firmware outputs (rate and attitude setpoints, the ESC thrust curve), and
+simulate() / monte_carlo(), which run the closed loop entirely in C++ and return numpy arrays.
 Reference: docs/python.md.
 """
 

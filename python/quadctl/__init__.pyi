@@ -79,6 +79,19 @@ class SimulationStatus(_NativeEnum):
     CONTROL_PERIOD_MISMATCH: ClassVar[SimulationStatus]
     INVALID_FAULTS: ClassVar[SimulationStatus]
 
+class QuadrotorFrame(_NativeEnum):
+    PLUS: ClassVar[QuadrotorFrame]
+    X: ClassVar[QuadrotorFrame]
+
+class OutputMode(_NativeEnum):
+    ROTOR_SPEEDS: ClassVar[OutputMode]
+    WRENCH: ClassVar[OutputMode]
+    BODY_RATES: ClassVar[OutputMode]
+    ATTITUDE: ClassVar[OutputMode]
+    NORMALISED_MOTORS: ClassVar[OutputMode]
+
+_Frame = QuadrotorFrame | str
+
 class _Struct:
     """A bound C++ struct: keyword construction, to_dict(), copy(), ==, pickle."""
 
@@ -382,8 +395,14 @@ class SimulationConfig(_Struct):
     duration: float
     control_period: float
     substeps: int
+    rotor_frame: QuadrotorFrame
     def __init__(
-        self, *, duration: float = ..., control_period: float = ..., substeps: int = ...
+        self,
+        *,
+        duration: float = ...,
+        control_period: float = ...,
+        substeps: int = ...,
+        rotor_frame: _Frame = ...,
     ) -> None: ...
     def validate(self) -> None: ...
     def periods(self) -> int: ...
@@ -583,6 +602,55 @@ def x_layout(parameters: QuadrotorParameters | _Struct_or_dict | None = None) ->
 def hexarotor_layout(
     parameters: QuadrotorParameters | _Struct_or_dict | None = None,
 ) -> HexRotorLayout: ...
+def quadrotor_layout(
+    parameters: QuadrotorParameters | _Struct_or_dict | None = None, frame: _Frame = "plus"
+) -> QuadRotorLayout: ...
+
+# Normalised motor commands (vehicle/thrust_curve.hpp).
+
+class QuadMotorCommands(_Struct):
+    command: _Vector
+    clamped: bool
+    def __init__(self, *, command: ArrayLike = ..., clamped: bool = ...) -> None: ...
+
+class HexMotorCommands(_Struct):
+    command: _Vector
+    clamped: bool
+    def __init__(self, *, command: ArrayLike = ..., clamped: bool = ...) -> None: ...
+
+class ThrustCurve(_Struct):
+    thrust_model_factor: float
+    max_rotor_thrust: float
+    reference_voltage: float
+    def __init__(
+        self,
+        *,
+        thrust_model_factor: float = ...,
+        max_rotor_thrust: float = ...,
+        reference_voltage: float = ...,
+    ) -> None: ...
+    def validate(self) -> None: ...
+    @staticmethod
+    def for_parameters(parameters: QuadrotorParameters | _Struct_or_dict) -> ThrustCurve: ...
+    def normalised_motor_commands(
+        self, thrust: ArrayLike, voltage: float | None = None
+    ) -> QuadMotorCommands | HexMotorCommands: ...
+    def normalised_motor_commands_for_speeds(
+        self,
+        parameters: QuadrotorParameters | _Struct_or_dict,
+        rotor_speed: ArrayLike,
+        voltage: float | None = None,
+    ) -> QuadMotorCommands | HexMotorCommands: ...
+
+def normalised_motor_commands(
+    curve: ThrustCurve | _Struct_or_dict, thrust: ArrayLike, voltage: float | None = None
+) -> QuadMotorCommands | HexMotorCommands: ...
+def normalised_motor_commands_for_speeds(
+    curve: ThrustCurve | _Struct_or_dict,
+    parameters: QuadrotorParameters | _Struct_or_dict,
+    rotor_speed: ArrayLike,
+    voltage: float | None = None,
+) -> QuadMotorCommands | HexMotorCommands: ...
 
 class RotorCommand(_Struct):
     speed: _Vector
@@ -655,14 +723,40 @@ class ControlOutput(_Struct):
     ) -> None: ...
     def is_finite(self) -> bool: ...
 
+# The setpoints firmware takes besides rotor speeds (control/output/setpoints.hpp).
+
+class RateSetpoint(_Struct):
+    thrust: float
+    body_rate: _Vector
+    def __init__(self, *, thrust: float = ..., body_rate: ArrayLike = ...) -> None: ...
+
+class AttitudeSetpoint(_Struct):
+    attitude: _Vector
+    thrust: float
+    body_rate: _Vector
+    def __init__(
+        self, *, attitude: ArrayLike = ..., thrust: float = ..., body_rate: ArrayLike = ...
+    ) -> None: ...
+
+def rate_setpoint_from_euler_backstepping(
+    gains: BacksteppingGains | _Struct_or_dict, state: _State, out: ControlOutput | _Struct_or_dict
+) -> RateSetpoint: ...
+def rate_setpoint_from_reference_attitude(
+    attitude_gain: float | ArrayLike, state: _State, out: ControlOutput | _Struct_or_dict
+) -> RateSetpoint: ...
+def attitude_setpoint(out: ControlOutput | _Struct_or_dict) -> AttitudeSetpoint: ...
+
 class _Controller:
     name: ClassVar[str]
     def step(self, state: _State, reference: _Reference, out: ControlOutput | None = None) -> ControlOutput: ...
+    def set_measured_rotor_speed(self, speed: ArrayLike) -> StatusFlag: ...
     def reset(self) -> None: ...
     @property
     def control_period(self) -> float: ...
     @property
     def parameters(self) -> QuadrotorParameters: ...
+    @property
+    def frame(self) -> QuadrotorFrame: ...
     def copy(self) -> Any: ...
 
 class _Cascade(_Controller):
@@ -671,6 +765,8 @@ class _Cascade(_Controller):
         self,
         parameters: QuadrotorParameters | _Struct_or_dict | None = None,
         config: ControllerConfig | _Struct_or_dict | None = None,
+        *,
+        frame: _Frame = "plus",
     ) -> None: ...
     @property
     def config(self) -> ControllerConfig: ...
@@ -690,6 +786,8 @@ class GeometricController(_Controller):
         self,
         parameters: QuadrotorParameters | _Struct_or_dict | None = None,
         config: GeometricConfig | _Struct_or_dict | None = None,
+        *,
+        frame: _Frame = "plus",
     ) -> None: ...
     @property
     def config(self) -> GeometricConfig: ...
@@ -909,6 +1007,10 @@ def simulate(
     faults: FaultConfig | _Struct_or_dict | None = None,
     record: bool | str | Iterable[str] = True,
     reset: bool = True,
+    output: OutputMode | str = "rotor-speeds",
+    rate_gain: float | ArrayLike | None = None,
+    thrust_curve: ThrustCurve | _Struct_or_dict | None = None,
+    battery_voltage: float | None = None,
 ) -> SimulationRun: ...
 
 class MonteCarloResult:

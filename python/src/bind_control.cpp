@@ -1,5 +1,7 @@
-// The control step's output, the four controllers, the two plants and the "+" rotor map.
+// The control step's output, the four controllers (each for the "+" and the X frame), the
+// firmware setpoints of a step, the two plants and the "+" rotor map.
 #include "common.hpp"
+#include "controllers.hpp"
 
 #include <string>
 
@@ -52,71 +54,128 @@ const char* config_name<GeometricConfigd>() {
   return "GeometricConfig";
 }
 
-template <class Controller>
-py::class_<Controller> bind_controller(py::module_& m, const char* name, const char* doc) {
-  using Config = typename Controller::Config;
-  py::class_<Controller> cls(m, name, doc);
-  cls.def(py::init([](py::object parameters, py::object config) {
+/// The rate setpoint gain K [1/s] per body axis: a number (every axis) or 3 numbers.
+Vec<3> gain_from(py::handle obj, const std::string& what) {
+  if (PyFloat_Check(obj.ptr()) || (PyLong_Check(obj.ptr()) && !PyBool_Check(obj.ptr())))
+    return Vec<3>::Constant(from_python<double>(obj, what));
+  return to_vec<3>(obj, what);
+}
+
+/// One controller kind (both frames) as one Python class.
+template <class W>
+py::class_<W> bind_controller(py::module_& m, const char* name, const char* doc) {
+  using Config = typename W::Config;
+  using Plus = typename W::PlusType;
+  using X = typename W::XType;
+  py::class_<W> cls(m, name, doc);
+  cls.def(py::init([](py::object parameters, py::object config, py::object frame) {
             const QuadrotorParametersd p =
                 parameters.is_none() ? QuadrotorParametersd{}
                                      : from_python<QuadrotorParametersd>(parameters, "parameters");
             const Config c = config.is_none() ? Config{} : from_python<Config>(config, "config");
+            const QuadrotorFrame f = frame_from(frame, "frame");
             check_valid(validate(p), "parameters", py::cast(p));
             check_valid(validate_for(p, c), "config", py::cast(c));
-            return Controller(p, c);
+            if (f == QuadrotorFrame::kX) {
+              X x(p, c, x_layout(p));
+              check_valid(x.validation(), "frame");  // the X mixer of these parameters
+              return W(std::move(x));
+            }
+            return W(Plus(p, c));
           }),
-          py::arg("parameters") = py::none(), py::arg("config") = py::none(),
+          py::arg("parameters") = py::none(), py::arg("config") = py::none(), py::kw_only(),
+          py::arg("frame") = "plus",
           (std::string("Validates both (ConfigurationError naming the field, e.g. "
                        "'config.gains.k1'); defaults: QuadrotorParameters(), ") +
-           config_name<Config>() + "().")
+           config_name<Config>() +
+           "(). frame: the rotor frame, \"plus\" (the paper's \"+\", the closed-form rotor "
+           "map) or \"x\" (PX4's quadrotor X: rotor_speed in x_layout(parameters)'s numbering, "
+           "mixed by its allocator); a QuadrotorFrame or its name.")
               .c_str())
-      .def("step", &step_py<Controller>, py::arg("state"), py::arg("reference"),
-           py::arg("out") = py::none(),
-           "One control step. state: EulerState, VehicleState, RigidBodyState, or an array of 12 "
-           "(Euler form) or 13 (vehicle state) values; reference: TrajectorySample or 3, 4 or 18 "
-           "values. Returns a ControlOutput (written into `out` when given); its .status is a "
-           "StatusFlag. Never raises for non-finite inputs: the status says what happened.")
-      .def("reset", &Controller::reset, "Forgets the controller's internal state (new flight).")
-      .def_property_readonly("control_period", &Controller::control_period,
-                             "the period step() must be called at [s]")
+      .def(
+          "step",
+          [](W& w, py::handle state, py::handle reference, py::object out) {
+            return w.visit([&](auto& c) { return step_py(c, state, reference, out); });
+          },
+          py::arg("state"), py::arg("reference"), py::arg("out") = py::none(),
+          "One control step. state: EulerState, VehicleState, RigidBodyState, or an array of 12 "
+          "(Euler form) or 13 (vehicle state) values; reference: TrajectorySample or 3, 4 or 18 "
+          "values. Returns a ControlOutput (written into `out` when given); its .status is a "
+          "StatusFlag. Never raises for non-finite inputs: the status says what happened.")
+      .def(
+          "set_measured_rotor_speed",
+          [](W& w, py::handle speed) {
+            const Vec<4> s = to_vec<4>(speed, "speed");
+            return status_flags(w.visit([&](auto& c) { return c.set_measured_rotor_speed(s); }));
+          },
+          py::arg("speed"),
+          "Rotor speeds measured by the ESCs [rad/s], in the frame's numbering: the next step's "
+          "Ωr (the gyroscopic terms) comes from them instead of from the last command (the step "
+          "after uses its predecessor's command again). Returns a StatusFlag: 0 when taken; "
+          "NON_FINITE_STATE (a NaN or Inf) or INVALID_CONFIGURATION (a negative speed) when "
+          "ignored, the last command staying in use.")
+      .def(
+          "reset", [](W& w) { w.visit([](auto& c) { c.reset(); }); },
+          "Forgets the controller's internal state (new flight).")
       .def_property_readonly(
-          "parameters", [](const Controller& c) { return c.parameters(); },
+          "control_period",
+          [](const W& w) { return w.visit([](const auto& c) { return c.control_period(); }); },
+          "the period step() must be called at [s]")
+      .def_property_readonly(
+          "parameters",
+          [](const W& w) {
+            return w.visit([](const auto& c) { return QuadrotorParametersd(c.parameters()); });
+          },
           "the vehicle parameters (a copy)")
       .def_property_readonly(
-          "config", [](const Controller& c) { return c.config(); }, "the configuration (a copy)")
+          "config",
+          [](const W& w) { return w.visit([](const auto& c) { return Config(c.config()); }); },
+          "the configuration (a copy)")
+      .def_property_readonly(
+          "frame", [](const W& w) { return w.frame(); },
+          "the rotor frame (QuadrotorFrame): PLUS or X; rotor_speed is in its layout's numbering")
       .def_property_readonly_static(
-          "name", [](py::handle) { return Controller::name(); }, "the CLI's controller name")
+          "name", [](py::handle) { return Plus::name(); }, "the CLI's controller name")
       .def(
-          "copy", [](const Controller& c) { return Controller(c); },
-          "An independent copy, internal state included.")
-      .def("__copy__", [](const Controller& c) { return Controller(c); })
+          "copy", [](const W& w) { return W(w); }, "An independent copy, internal state included.")
+      .def("__copy__", [](const W& w) { return W(w); })
       .def(
-          "__deepcopy__", [](const Controller& c, py::handle) { return Controller(c); },
-          py::arg("memo"))
-      .def("__repr__", [name](const Controller& c) {
-        return std::string(name) + "(control_period=" +
-               py::repr(py::cast(c.control_period())).template cast<std::string>() + ")";
+          "__deepcopy__", [](const W& w, py::handle) { return W(w); }, py::arg("memo"))
+      .def("__repr__", [name](const W& w) {
+        const double period = w.visit([](const auto& c) { return c.control_period(); });
+        return std::string(name) +
+               "(control_period=" + py::repr(py::cast(period)).template cast<std::string>() +
+               ", frame='" + frame_name(w.frame()) + "')";
       });
   return cls;
 }
 
-template <class Controller>
+template <class W>
 void bind_cascade(py::module_& m, const char* name, const char* doc) {
-  bind_controller<Controller>(m, name, doc)
+  using Plus = typename W::PlusType;
+  bind_controller<W>(m, name, doc)
       .def_property_readonly_static(
-          "attitude_law_name", [](py::handle) { return Controller::attitude_law_name(); },
+          "attitude_law_name", [](py::handle) { return Plus::attitude_law_name(); },
           "the attitude law's name")
       .def_property_readonly(
           "force_estimate",
-          [](const Controller& c) { return Vec<3>(c.force_estimator().acceleration()); },
+          [](const W& w) {
+            return w.visit(
+                [](const auto& c) { return Vec<3>(c.force_estimator().acceleration()); });
+          },
           "d̂, the translational disturbance estimate [m/s²] (zero when off)")
       .def_property_readonly(
           "thrust_scale_estimate",
-          [](const Controller& c) { return c.force_estimator().thrust_scale(); },
+          [](const W& w) {
+            return w.visit(
+                [](const auto& c) { return double(c.force_estimator().thrust_scale()); });
+          },
           "θ̂, the thrust scale estimate (1 when off)")
       .def_property_readonly(
           "torque_estimate",
-          [](const Controller& c) { return Vec<3>(c.angular_observer().estimate()); },
+          [](const W& w) {
+            return w.visit([](const auto& c) { return Vec<3>(c.angular_observer().estimate()); });
+          },
           "δ̂, the angular-acceleration disturbance estimate [rad/s²] (zero when off)");
 }
 
@@ -217,7 +276,9 @@ void bind_control(py::module_& m) {
   out.field("achieved_input", &CO::achieved_input,
             "(u1..u4) the commanded rotor speeds really give [N, N m]: the achieved wrench")
       .field("requested_input", &CO::requested_input, "(u1..u4) the laws asked for [N, N m]")
-      .field("rotor_speed", &CO::rotor_speed, "rotor speeds to command [rad/s] (\"+\" layout)")
+      .field("rotor_speed", &CO::rotor_speed,
+             "rotor speeds to command [rad/s], in the controller's frame (plus_layout or "
+             "x_layout numbering)")
       .field("omega_r", &CO::omega_r, "Ωr of those speeds [rad/s]")
       .field("reference_euler", &CO::reference_euler, "(φ_d, θ_d, ψ_d) [rad]")
       .field("reference_euler_rate", &CO::reference_euler_rate, "[rad/s]")
@@ -229,19 +290,66 @@ void bind_control(py::module_& m) {
       .finish()
       .def("is_finite", &CO::is_finite);
 
-  bind_cascade<StateTransformationControllerd>(
+  // The setpoints firmware takes besides rotor speeds (control/output/setpoints.hpp).
+  using RS = RateSetpoint<double>;
+  Struct<RS>(m, "RateSetpoint",
+             "A rate loop's setpoint: collective thrust and body rates (PX4 offboard, Crazyflie "
+             "rate mode). ENU/FLU.")
+      .field("thrust", &RS::thrust, "collective thrust u1 [N], along body +z")
+      .field("body_rate", &RS::body_rate, "ω_sp = (p, q, r) [rad/s], body FLU")
+      .finish();
+  using AS = AttitudeSetpoint<double>;
+  Struct<AS>(m, "AttitudeSetpoint",
+             "An attitude loop's setpoint: the reference attitude, thrust and the reference "
+             "attitude's own body rate (a feed-forward). ENU/FLU.")
+      .field("attitude", &AS::attitude, "R_d body → world as (w, x, y, z)")
+      .field("thrust", &AS::thrust, "u1 [N]")
+      .field("body_rate", &AS::body_rate, "Ω_d = W(Θ_d) Θ̇_d [rad/s], body FLU")
+      .finish();
+  m.def(
+      "rate_setpoint_from_euler_backstepping",
+      [](py::handle gains, py::handle state, py::handle out) {
+        const BacksteppingGains<double> g = from_python<BacksteppingGains<double>>(gains, "gains");
+        const EulerStated x = any_state_to_euler(state, "state");
+        return rate_setpoint_from_euler_backstepping(g, x, from_python<CO>(out, "out"));
+      },
+      py::arg("gains"), py::arg("state"), py::arg("out"),
+      "The rate setpoint of a cascade step with the Euler backstepping attitude law "
+      "(StateTransformationController, SmallAnglePdController): ω_sp = W(Θ)(Θ̇_d − diag(k7, k9, "
+      "k11) e), e = out.errors.attitude, Θ̇_d = out.reference_euler_rate (eqs. (28), (33), (34)); "
+      "thrust = out.requested_input[0]. gains: the controller's BacksteppingGains (or a dict); "
+      "state: the state the step was given (any state form of step()); out: its ControlOutput.");
+  m.def(
+      "rate_setpoint_from_reference_attitude",
+      [](py::handle gain, py::handle state, py::handle out) {
+        const Vec<3> k = gain_from(gain, "attitude_gain");
+        const EulerStated x = any_state_to_euler(state, "state");
+        return rate_setpoint_from_reference_attitude(k, x, from_python<CO>(out, "out"));
+      },
+      py::arg("attitude_gain"), py::arg("state"), py::arg("out"),
+      "The rate setpoint of any step from its reference attitude: ω_sp = Rᵀ R_d Ω_d − K e_R, R of "
+      "the state, R_d of out.reference_euler, Ω_d = W(Θ_d) out.reference_euler_rate, e_R = ½ "
+      "vee(R_dᵀ R − Rᵀ R_d) (Lee et al. 2010); thrust = out.requested_input[0]. attitude_gain: K "
+      "[1/s], a number (every axis) or 3 (per body axis).");
+  m.def(
+      "attitude_setpoint",
+      [](py::handle out) { return attitude_setpoint(from_python<CO>(out, "out")); }, py::arg("out"),
+      "The attitude setpoint of a step: R_d of out.reference_euler as a quaternion, thrust = "
+      "out.requested_input[0], body_rate = W(Θ_d) out.reference_euler_rate.");
+
+  bind_cascade<StateTransformationPy>(
       m, "StateTransformationController",
       "The paper's controller: backstepping with the exact state transformation, Euler "
       "backstepping attitude (config: ControllerConfig).");
-  bind_cascade<SmallAnglePdControllerd>(
+  bind_cascade<SmallAnglePdPy>(
       m, "SmallAnglePdController",
       "The paper's baseline: PD position control with the small-angle assumption, Euler "
       "backstepping attitude (config: ControllerConfig).");
-  bind_cascade<StateTransformationSo3Controllerd>(
+  bind_cascade<StateTransformationSo3Py>(
       m, "StateTransformationSo3Controller",
       "The state transformation's position law with the geometric SO(3) attitude law (config: "
       "ControllerConfig).");
-  bind_controller<GeometricControllerd>(
+  bind_controller<GeometricPy>(
       m, "GeometricController",
       "Geometric SE(3) tracking controller (Lee, Leok & McClamroch 2010) (config: "
       "GeometricConfig).");

@@ -324,6 +324,21 @@ StatusFlag.names = _names
       .value("STOPPED_BY_OBSERVER", SimulationStatus::kStoppedByObserver)
       .value("CONTROL_PERIOD_MISMATCH", SimulationStatus::kControlPeriodMismatch)
       .value("INVALID_FAULTS", SimulationStatus::kInvalidFaults);
+  py::enum_<QuadrotorFrame>(m, "QuadrotorFrame",
+                            "The quadrotor frames with a preset layout: PLUS (plus_layout, the "
+                            "paper's \"+\") and X (x_layout, PX4's numbering).")
+      .value("PLUS", QuadrotorFrame::kPlus)
+      .value("X", QuadrotorFrame::kX);
+  py::enum_<OutputMode>(m, "OutputMode",
+                        "What the simulated firmware takes from the controller "
+                        "(simulation/firmware_output.hpp); simulate(output=...) also takes the "
+                        "CLI's names \"rotor-speeds\", \"wrench\", \"rates\", \"attitude\", "
+                        "\"normalised-motors\".")
+      .value("ROTOR_SPEEDS", OutputMode::kRotorSpeeds)
+      .value("WRENCH", OutputMode::kWrench)
+      .value("BODY_RATES", OutputMode::kBodyRates)
+      .value("ATTITUDE", OutputMode::kAttitude)
+      .value("NORMALISED_MOTORS", OutputMode::kNormalisedMotors);
 
   // States.
   Struct<EulerStated> euler(m, "EulerState",

@@ -1,6 +1,7 @@
 // simulate(): the closed loop run entirely in C++ (the GIL released), recorded straight into
 // numpy arrays allocated up front; monte_carlo(): seeded fault samples looped in C++.
 #include "common.hpp"
+#include "controllers.hpp"
 
 #include <cstring>
 #include <string>
@@ -154,14 +155,14 @@ auto visit_plant(py::handle h, F&& f) {
   throw py::type_error("plant: expected PaperModel or RigidBodyModel, got " + type_name(h));
 }
 
+/// f(the Python controller's concrete C++ controller), for both frames of every kind.
 template <class F>
 auto visit_controller(py::handle h, F&& f) {
-  if (py::isinstance<StateTransformationControllerd>(h))
-    return f(h.cast<StateTransformationControllerd&>());
-  if (py::isinstance<SmallAnglePdControllerd>(h)) return f(h.cast<SmallAnglePdControllerd&>());
-  if (py::isinstance<StateTransformationSo3Controllerd>(h))
-    return f(h.cast<StateTransformationSo3Controllerd&>());
-  if (py::isinstance<GeometricControllerd>(h)) return f(h.cast<GeometricControllerd&>());
+  if (py::isinstance<StateTransformationPy>(h)) return h.cast<StateTransformationPy&>().visit(f);
+  if (py::isinstance<SmallAnglePdPy>(h)) return h.cast<SmallAnglePdPy&>().visit(f);
+  if (py::isinstance<StateTransformationSo3Py>(h))
+    return h.cast<StateTransformationSo3Py&>().visit(f);
+  if (py::isinstance<GeometricPy>(h)) return h.cast<GeometricPy&>().visit(f);
   throw py::type_error(
       "controller: expected StateTransformationController, SmallAnglePdController, "
       "StateTransformationSo3Controller or GeometricController, got " +
@@ -179,6 +180,17 @@ auto visit_trajectory(py::handle h, F&& f) {
 
 double controller_period(py::handle controller) {
   return visit_controller(controller, [](auto& c) { return c.control_period(); });
+}
+
+/// The rotor frame of a controller's mixer.
+template <class Controller>
+constexpr QuadrotorFrame frame_of() {
+  return std::is_same<typename Controller::MixerType, LayoutMixer>::value ? QuadrotorFrame::kX
+                                                                          : QuadrotorFrame::kPlus;
+}
+QuadrotorFrame controller_frame(py::handle controller) {
+  return visit_controller(controller,
+                          [](auto& c) { return frame_of<std::decay_t<decltype(c)>>(); });
 }
 
 Start start_from(py::handle start, py::handle trajectory) {
@@ -201,7 +213,8 @@ Start start_from(py::handle start, py::handle trajectory) {
 
 SimulationConfig<double> timing_from(py::handle config, py::handle duration,
                                      py::handle control_period, py::handle substeps,
-                                     double default_period, std::string& owner) {
+                                     double default_period, QuadrotorFrame frame,
+                                     std::string& owner) {
   SimulationConfig<double> t;
   if (!config.is_none()) {
     if (!duration.is_none() || !control_period.is_none() || !substeps.is_none())
@@ -216,6 +229,7 @@ SimulationConfig<double> timing_from(py::handle config, py::handle duration,
                          ? default_period
                          : from_python<double>(control_period, "control_period");
   t.substeps = substeps.is_none() ? 1 : from_python<int>(substeps, "substeps");
+  t.rotor_frame = frame;
   return t;
 }
 
@@ -226,8 +240,9 @@ FaultConfigd faults_from(py::handle faults) {
   return f;
 }
 
-/// Checks the timing, its agreement with the controller and the faults.
-void check_run(const SimulationConfig<double>& timing, const std::string& owner, double period) {
+/// Checks the timing and its agreement with the controller (period, rotor frame).
+void check_run(const SimulationConfig<double>& timing, const std::string& owner, double period,
+               QuadrotorFrame frame) {
   check_valid(validate(timing), owner, py::cast(timing));
   if (!(timing.control_period == period)) {
     throw py::value_error(
@@ -236,6 +251,14 @@ void check_run(const SimulationConfig<double>& timing, const std::string& owner,
         " differs from the controller's control_period " +
         py::repr(py::cast(period)).cast<std::string>() +
         " (set config.control_period of the controller instead: it has one cycle time)");
+  }
+  if (timing.rotor_frame != frame) {
+    throw py::value_error(
+        (owner.empty() ? std::string() : owner + ".") +
+        "rotor_frame: " + py::str(py::cast(timing.rotor_frame)).cast<std::string>() +
+        " differs from the controller's frame " + py::str(py::cast(frame)).cast<std::string>() +
+        " (the plant's rotors and the controller's mixer are one vehicle: build the controller "
+        "with frame=... or leave config.rotor_frame to match it)");
   }
 }
 
@@ -289,21 +312,108 @@ std::array<bool, kChannelCount> channels_to_record(py::handle record) {
   return on;
 }
 
+/// The firmware output modes (simulation/firmware_output.hpp).
+constexpr OutputMode kOutputModes[] = {OutputMode::kRotorSpeeds, OutputMode::kWrench,
+                                       OutputMode::kBodyRates, OutputMode::kAttitude,
+                                       OutputMode::kNormalisedMotors};
+
+std::string output_mode_names() {
+  std::string names;
+  for (const OutputMode m : kOutputModes) {
+    names += (names.empty() ? "" : ", ") + std::string(to_string(m));
+  }
+  return names;
+}
+
+/// The output mode from an OutputMode, its CLI name ("rotor-speeds", "wrench", "rates",
+/// "attitude", "normalised-motors") or its member name.
+OutputMode output_mode_from(py::handle v) {
+  if (py::isinstance<py::str>(v)) {
+    const std::string name = v.cast<std::string>();
+    for (const OutputMode m : kOutputModes) {
+      if (name == to_string(m)) return m;
+    }
+    try {
+      return enum_from_python<OutputMode>(v, "output");  // a member's name: BODY_RATES, ...
+    } catch (const py::value_error&) {
+      throw py::value_error("output: '" + name + "' is not one of " + output_mode_names() +
+                            " (or an OutputMode)");
+    }
+  }
+  const OutputMode m = enum_from_python<OutputMode>(v, "output");
+  for (const OutputMode k : kOutputModes) {
+    if (m == k) return m;
+  }
+  throw py::value_error("output: " + py::repr(v).cast<std::string>() + " is not one of " +
+                        output_mode_names() + " (or an OutputMode)");
+}
+
+/// The firmware's settings besides the mode (FirmwareOutputStage's constructor arguments).
+struct Firmware {
+  OutputMode mode = OutputMode::kRotorSpeeds;
+  Vec<3> rate_gain = Vec<3>::Constant(40.0);  ///< K_ω [1/s], the CLI's default
+  bool has_curve = false;                     ///< else ThrustCurve::for_parameters
+  ThrustCurved curve;
+  double battery_voltage = 0.0;  ///< [V]
+};
+
+/// TypeError when `what` is given for a mode it does not apply to.
+void check_applies(py::handle v, const char* what, bool applies, OutputMode mode,
+                   const char* modes) {
+  if (!v.is_none() && !applies)
+    throw py::type_error(std::string(what) + ": applies only to output=" + modes +
+                         " (got output=\"" + to_string(mode) + "\")");
+}
+
+Firmware firmware_from(py::handle output, py::handle rate_gain, py::handle thrust_curve,
+                       py::handle battery_voltage) {
+  Firmware fw;
+  fw.mode = output_mode_from(output);
+  const bool rate_loop = fw.mode == OutputMode::kBodyRates || fw.mode == OutputMode::kAttitude;
+  const bool escs = fw.mode == OutputMode::kNormalisedMotors;
+  check_applies(rate_gain, "rate_gain", rate_loop, fw.mode, "\"rates\" or \"attitude\"");
+  check_applies(thrust_curve, "thrust_curve", escs, fw.mode, "\"normalised-motors\"");
+  check_applies(battery_voltage, "battery_voltage", escs, fw.mode, "\"normalised-motors\"");
+  if (!rate_gain.is_none()) {
+    if (PyFloat_Check(rate_gain.ptr()) ||
+        (PyLong_Check(rate_gain.ptr()) && !PyBool_Check(rate_gain.ptr()))) {
+      fw.rate_gain.setConstant(from_python<double>(rate_gain, "rate_gain"));
+    } else {
+      fw.rate_gain = to_vec<3>(rate_gain, "rate_gain");
+    }
+  }
+  if (!thrust_curve.is_none()) {
+    fw.has_curve = true;
+    fw.curve = from_python<ThrustCurved>(thrust_curve, "thrust_curve");
+    check_valid(validate(fw.curve), "thrust_curve", py::cast(fw.curve));
+  }
+  if (!battery_voltage.is_none())
+    fw.battery_voltage = from_python<double>(battery_voltage, "battery_voltage");
+  if (fw.has_curve && fw.curve.reference_voltage > 0.0 && battery_voltage.is_none())
+    throw py::type_error(
+        "battery_voltage: required: thrust_curve compensates the battery (its reference_voltage "
+        "is set)");
+  return fw;
+}
+
 SimulationRun simulate_py(py::handle plant, py::handle controller, py::handle trajectory,
                           py::handle start, py::handle duration, py::handle control_period,
                           py::handle substeps, py::handle config, py::handle faults,
-                          py::handle record, bool reset) {
+                          py::handle record, bool reset, py::handle output, py::handle rate_gain,
+                          py::handle thrust_curve, py::handle battery_voltage) {
   // Argument order: plant, controller, trajectory, then the options.
   visit_plant(plant, [](const auto&) { return 0; });
   const double period = controller_period(controller);
+  const QuadrotorFrame frame = controller_frame(controller);
   visit_trajectory(trajectory, [](const auto&) { return 0; });
   const Start s = start_from(start, trajectory);
   std::string owner;
   const SimulationConfig<double> timing =
-      timing_from(config, duration, control_period, substeps, period, owner);
-  check_run(timing, owner, period);
+      timing_from(config, duration, control_period, substeps, period, frame, owner);
+  check_run(timing, owner, period, frame);
   const FaultConfigd f = faults_from(faults);
   const std::array<bool, kChannelCount> on = channels_to_record(record);
+  const Firmware fw = firmware_from(output, rate_gain, thrust_curve, battery_voltage);
 
   // Every channel is a view into one block: one allocation per run, which the allocator keeps
   // for the next run (many separate arrays, freed together, are given back to the system and
@@ -348,9 +458,24 @@ SimulationRun simulate_py(py::handle plant, py::handle controller, py::handle tr
   const RunCore core = visit_plant(plant, [&](const auto& p) {
     return visit_controller(controller, [&](auto& c) {
       return visit_trajectory(trajectory, [&](const auto& tr) {
+        if (fw.mode == OutputMode::kRotorSpeeds) {
+          py::gil_scoped_release release;
+          if (reset) c.reset();
+          return run_one(p, c, tr, s, timing, f, rec);
+        }
+        // The firmware of the mode, after the controller (its copy flies; its state is given
+        // back to the Python controller afterwards, as a run without the stage leaves it).
+        using Controller = std::decay_t<decltype(c)>;
+        const QuadrotorParametersd& params = c.parameters();
+        FirmwareOutputStage<Controller> stage(
+            c, params, quadrotor_layout(params, frame), fw.mode, fw.rate_gain,
+            fw.has_curve ? fw.curve : ThrustCurved::for_parameters(params), fw.battery_voltage);
+        check_valid(stage.validation(), "");
         py::gil_scoped_release release;
-        if (reset) c.reset();
-        return run_one(p, c, tr, s, timing, f, rec);
+        if (reset) stage.reset();
+        RunCore out = run_one(p, stage, tr, s, timing, f, rec);
+        c = stage.controller();
+        return out;
       });
     });
   });
@@ -463,12 +588,13 @@ MonteCarloResult monte_carlo_py(std::int64_t runs, std::uint64_t seed, py::handl
     throw py::value_error("runs: must be at least 1 (got " + std::to_string(runs) + ")");
   visit_plant(plant, [](const auto&) { return 0; });
   const double period = controller_period(controller);
+  const QuadrotorFrame frame = controller_frame(controller);
   visit_trajectory(trajectory, [](const auto&) { return 0; });
   const Start s = start_from(start, trajectory);
   std::string owner;
   const SimulationConfig<double> timing =
-      timing_from(py::none(), duration, py::none(), substeps, period, owner);
-  check_run(timing, owner, period);
+      timing_from(py::none(), duration, py::none(), substeps, period, frame, owner);
+  check_run(timing, owner, period, frame);
   const Range mass_range = range_from(mass_error, "mass_error", true, -0.9, 9.0, false);
   const Range inertia_range = range_from(inertia_error, "inertia_error", true, -0.9, 9.0, false);
   const Range wind_range = range_from(wind, "wind", false, 0.0, 100.0, false);
@@ -650,7 +776,9 @@ void bind_simulate(py::module_& m) {
         py::arg("start") = py::none(), py::kw_only(), py::arg("duration") = py::none(),
         py::arg("control_period") = py::none(), py::arg("substeps") = py::none(),
         py::arg("config") = py::none(), py::arg("faults") = py::none(), py::arg("record") = true,
-        py::arg("reset") = true,
+        py::arg("reset") = true, py::arg("output") = "rotor-speeds",
+        py::arg("rate_gain") = py::none(), py::arg("thrust_curve") = py::none(),
+        py::arg("battery_voltage") = py::none(),
         R"(Runs the closed loop in C++ (quadctl::simulate) and returns a SimulationRun.
 
 plant: PaperModel or RigidBodyModel; controller: any of the four controllers (stepped in place;
@@ -658,10 +786,20 @@ reset() first unless reset=False); trajectory: AscendingCircle, Hover or Lissajo
 initial state (EulerState, VehicleState, RigidBodyState or 12/13 values; default: at rest and
 level at the reference's start with its yaw). Timing: duration [s] (default 20), control_period
 (default and required: the controller's), substeps (RK4 steps per period, default 1), or
-config=SimulationConfig(...). faults: FaultConfig (or a dict of its fields). record: True (every
-channel of CHANNELS), False (metrics only) or a list of channel names. Invalid arguments raise
-TypeError/ValueError naming them; a run that leaves the valid domain is not an error (see
-.status).)");
+config=SimulationConfig(...). The plant's rotors are those of the controller's frame (an X
+controller flies an X vehicle; config.rotor_frame must agree). faults: FaultConfig (or a dict of
+its fields). record: True (every channel of CHANNELS), False (metrics only) or a list of channel
+names. output: what the simulated firmware takes from the controller
+(simulation/firmware_output.hpp), an OutputMode or its CLI name: "rotor-speeds" (default: the
+controller's speeds as they are), "wrench" (u1..u4 = requested_input, mixed by the firmware's
+allocator of the frame's layout), "rates" (thrust and the body-rate setpoint, closed by the
+firmware's rate loop with gain rate_gain [1/s], a number or 3, default 40, then mixed),
+"attitude" (the attitude setpoint, closed by an attitude loop, the rate loop and the mixer) or
+"normalised-motors" (the rotor speeds as ESC commands in [0, 1] through thrust_curve, default
+ThrustCurve.for_parameters(controller.parameters), at battery_voltage [V], required when the
+curve's reference_voltage is set; a clamped command is THRUST_SATURATED); the channels then hold
+the firmware's wrench and rotor speeds. Invalid arguments raise TypeError/ValueError naming them;
+a run that leaves the valid domain is not an error (see .status).)");
 
   py::class_<MonteCarloResult> mc(
       m, "MonteCarloResult",

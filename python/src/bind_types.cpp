@@ -1,6 +1,7 @@
 // Parameters, configurations (a new field is one `.field(...)` line), faults, rotor layouts,
 // trajectories and the paper's scenarios.
 #include "common.hpp"
+#include "controllers.hpp"
 
 #include <string>
 
@@ -144,6 +145,64 @@ void bind_layout(py::module_& m, const char* name, const char* allocation_name,
           py::arg("hover_thrust"),
           "A RotorAllocator for this layout; hover_thrust = m g [N]. ConfigurationError when the "
           "layout is unusable.");
+}
+
+template <int N>
+void bind_motor_commands(py::module_& m, const char* name) {
+  using MC = MotorCommands<double, N>;
+  Struct<MC>(m, name, "Normalised motor commands of N rotors (normalised_motor_commands).")
+      .field("command", &MC::command, "u_i ∈ [0, 1], one per rotor")
+      .field("clamped", &MC::clamped,
+             "some demand lay outside [0, 1] (or was not finite) and was clamped, or the voltage "
+             "could not be used: the rotors do not give the thrust asked for")
+      .finish();
+}
+
+/// The voltage argument of the commands: required with battery compensation.
+double voltage_from(const ThrustCurved& c, py::handle voltage) {
+  if (voltage.is_none()) {
+    if (c.reference_voltage > 0.0)
+      throw py::type_error(
+          "voltage: required: the curve compensates the battery (reference_voltage " +
+          py::repr(py::cast(c.reference_voltage)).cast<std::string>() + " V)");
+    return 0.0;
+  }
+  return from_python<double>(voltage, "voltage");
+}
+
+/// f(the values of `values` as a vector of 4 or 6) — the rotor counts of the layouts; ValueError
+/// naming `what` for another shape.
+template <class F>
+py::object per_rotor(py::handle values, const std::string& what, F&& f) {
+  const std::string expected = "one value per rotor: 4 or 6 numbers";
+  const DoubleArray a = as_double_array(values, what, expected);
+  if (a.ndim() == 1 && a.shape(0) == 4) return py::cast(f(to_vec<4>(a, what)));
+  if (a.ndim() == 1 && a.shape(0) == 6) return py::cast(f(to_vec<6>(a, what)));
+  throw py::value_error(what + ": expected shape (4,) or (6,) (" + expected + "), got shape " +
+                        shape_string(a));
+}
+
+/// normalised_motor_commands for per-rotor thrusts [N].
+py::object motor_commands(const ThrustCurved& c, const char* owner, py::handle self,
+                          py::handle thrust, py::handle voltage) {
+  check_valid(validate(c), owner, self);
+  const double v = voltage_from(c, voltage);
+  return per_rotor(thrust, "thrust", [&](const auto& t) {
+    constexpr int n = std::decay_t<decltype(t)>::RowsAtCompileTime;
+    return normalised_motor_commands<double, n>(c, t, v);
+  });
+}
+
+/// normalised_motor_commands_for_speeds for rotor speeds [rad/s] (T_i = b Ω_i²).
+py::object motor_commands_for_speeds(const ThrustCurved& c, const char* owner, py::handle self,
+                                     const QuadrotorParametersd& p, py::handle speed,
+                                     py::handle voltage) {
+  check_valid(validate(c), owner, self);
+  const double v = voltage_from(c, voltage);
+  return per_rotor(speed, "rotor_speed", [&](const auto& w) {
+    constexpr int n = std::decay_t<decltype(w)>::RowsAtCompileTime;
+    return normalised_motor_commands_for_speeds<double, n>(c, p, w, v);
+  });
 }
 
 }  // namespace
@@ -294,6 +353,9 @@ void bind_types(py::module_& m) {
   py::class_<SC>& scls = sim.field("duration", &SC::duration, "[s]")
                              .field("control_period", &SC::control_period, "dt [s]")
                              .field("substeps", &SC::substeps, "RK4 steps per control period (≥ 1)")
+                             .field("rotor_frame", &SC::rotor_frame,
+                                    "QuadrotorFrame of the plant's rotors (PLUS or X); "
+                                    "simulate() requires the controller's frame")
                              .finish();
   def_validate(scls, "SimulationConfig");
   scls.def("periods", &SC::periods, "round(duration / control_period), at least 1");
@@ -390,6 +452,78 @@ void bind_types(py::module_& m) {
   m.def(
       "hexarotor_layout", [params_arg](py::handle p) { return hexarotor_layout(params_arg(p)); },
       py::arg("parameters") = py::none(), "Hexarotor X in PX4's numbering.");
+  m.def(
+      "quadrotor_layout",
+      [params_arg](py::handle p, py::handle frame) {
+        return quadrotor_layout(params_arg(p), frame_from(frame, "frame"));
+      },
+      py::arg("parameters") = py::none(), py::arg("frame") = "plus",
+      "The preset layout of a QuadrotorFrame (or its name): plus_layout or x_layout.");
+
+  // Normalised motor commands (vehicle/thrust_curve.hpp).
+  using TC = ThrustCurved;
+  Struct<TC> curve(m, "ThrustCurve",
+                   "An ESC's thrust curve t = (1 − k) u + k u² (normalised thrust t of the command "
+                   "u ∈ [0, 1]; PX4's THR_MDL_FAC) with battery compensation T_max(V) = T_max,ref "
+                   "(V/V_ref)².");
+  py::class_<TC>& tcls =
+      curve
+          .field("thrust_model_factor", &TC::thrust_model_factor,
+                 "k ∈ [0, 1] (0: thrust linear in the command; 1: quadratic, speed linear)")
+          .field("max_rotor_thrust", &TC::max_rotor_thrust,
+                 "T_max,ref: one rotor's thrust at command 1 and the reference voltage [N]")
+          .field("reference_voltage", &TC::reference_voltage,
+                 "V_ref [V] (> 0), or 0: no battery compensation")
+          .finish();
+  def_validate(tcls, "ThrustCurve");
+  tcls.def_static(
+      "for_parameters",
+      [](py::handle p) { return TC::for_parameters(from_python<P>(p, "parameters")); },
+      py::arg("parameters"),
+      "The curve whose command 1 is the largest rotor speed: max_rotor_thrust = b Ω_max², k = 1 "
+      "(u = Ω/Ω_max), no battery compensation.");
+  bind_motor_commands<4>(m, "QuadMotorCommands");
+  bind_motor_commands<6>(m, "HexMotorCommands");
+  const char* const commands_doc =
+      "The normalised commands u_i ∈ [0, 1] that give the rotor thrusts `thrust` [N] (4 or 6 "
+      "values: a QuadMotorCommands or HexMotorCommands) at battery voltage `voltage` [V] "
+      "(required when the curve's reference_voltage is set, ignored otherwise). A demand outside "
+      "[0, 1] of T_max(V), a non-finite one, or a voltage that is not positive and finite (the "
+      "uncompensated commands are then given) sets `clamped`. The curve is validated "
+      "(ConfigurationError naming the field).";
+  const char* const speeds_doc =
+      "As normalised_motor_commands for rotor speeds Ω_i [rad/s] (4 or 6), with T_i = b Ω_i² "
+      "(b = parameters.thrust_factor).";
+  m.def(
+      "normalised_motor_commands",
+      [](py::handle c, py::handle thrust, py::handle voltage) {
+        const TC tc = from_python<TC>(c, "curve");
+        return motor_commands(tc, "curve", py::cast(tc), thrust, voltage);
+      },
+      py::arg("curve"), py::arg("thrust"), py::arg("voltage") = py::none(), commands_doc);
+  m.def(
+      "normalised_motor_commands_for_speeds",
+      [](py::handle c, py::handle p, py::handle speed, py::handle voltage) {
+        const TC tc = from_python<TC>(c, "curve");
+        return motor_commands_for_speeds(tc, "curve", py::cast(tc), from_python<P>(p, "parameters"),
+                                         speed, voltage);
+      },
+      py::arg("curve"), py::arg("parameters"), py::arg("rotor_speed"),
+      py::arg("voltage") = py::none(), speeds_doc);
+  tcls.def(
+          "normalised_motor_commands",
+          [](py::object self, py::handle thrust, py::handle voltage) {
+            return motor_commands(self.cast<const TC&>(), "ThrustCurve", self, thrust, voltage);
+          },
+          py::arg("thrust"), py::arg("voltage") = py::none(), commands_doc)
+      .def(
+          "normalised_motor_commands_for_speeds",
+          [](py::object self, py::handle p, py::handle speed, py::handle voltage) {
+            return motor_commands_for_speeds(self.cast<const TC&>(), "ThrustCurve", self,
+                                             from_python<P>(p, "parameters"), speed, voltage);
+          },
+          py::arg("parameters"), py::arg("rotor_speed"), py::arg("voltage") = py::none(),
+          speeds_doc);
 
   // Trajectories.
   py::class_<TrajectorySamples>(m, "TrajectorySamples",

@@ -51,17 +51,18 @@ def circle():
     return quadctl.AscendingCircle.from_degrees(2160.0)
 
 
-def controller_of(name, model="paper"):
-    """The controller the CLI builds for `name` on `model` (its torque map follows the model)."""
+def controller_of(name, model="paper", frame="plus"):
+    """The controller the CLI builds for `name` on `model` (its torque map follows the model) for
+    the rotor frame `frame` (the CLI's --layout)."""
     mapping = "paper_model" if model == "paper" else "rigid_body"
     if name == "geometric":
-        return quadctl.GeometricController()
+        return quadctl.GeometricController(frame=frame)
     cls = {
         "st-backstepping": quadctl.StateTransformationController,
         "saa-pd": quadctl.SmallAnglePdController,
         "st-so3": quadctl.StateTransformationSo3Controller,
     }[name]
-    return cls(config=quadctl.ControllerConfig(torque_mapping=mapping))
+    return cls(config=quadctl.ControllerConfig(torque_mapping=mapping), frame=frame)
 
 
 def plant_of(model):

@@ -31,6 +31,14 @@ STRUCTS = {
         "TrackingErrors": "TrackingErrors",
         "ControlOutput": "ControlOutput",
     },
+    "control/output/setpoints.hpp": {
+        "RateSetpoint": "RateSetpoint",
+        "AttitudeSetpoint": "AttitudeSetpoint",
+    },
+    "vehicle/thrust_curve.hpp": {
+        "ThrustCurve": "ThrustCurve",
+        "MotorCommands": "QuadMotorCommands",  # HexMotorCommands: the same template, N = 6
+    },
     "vehicle/parameters.hpp": {"QuadrotorParameters": "QuadrotorParameters"},
     "vehicle/plant_input.hpp": {"PlantInput": "PlantInput"},
     "vehicle/rotor_layout.hpp": {"RotorGeometry": "RotorGeometry"},
@@ -60,6 +68,8 @@ ENUMS = {
         "ReferenceDerivatives", "TorqueMapping", "ForceEstimation", "TorqueEstimation",
     ],
     "simulation/closed_loop.hpp": ["SimulationStatus"],
+    "vehicle/rotor_layout.hpp": ["QuadrotorFrame"],
+    "simulation/firmware_output.hpp": ["OutputMode"],
     "core/status.hpp": ["StatusFlag"],
 }
 
@@ -73,10 +83,29 @@ def _read(header):
         return f.read()
 
 
+def _declarations(body):
+    """The lines of a struct body without comments, a declaration whose initialiser continues on
+    the next lines (`T name =` then the value) joined into one line."""
+    out = []
+    pending = None
+    for line in body.splitlines():
+        line = re.sub(r"//.*$", "", line).rstrip()
+        if pending is not None:
+            pending += " " + line.strip()
+            if pending.endswith(";"):
+                out.append(pending)
+                pending = None
+        elif line.endswith("="):
+            pending = line
+        else:
+            out.append(line)
+    return out
+
+
 def struct_members(text, name):
     match = re.search(r"^struct " + name + r" \{\n(.*?)^\};", text, re.S | re.M)
     assert match, f"struct {name} not found"
-    return [m.group(1) for line in match.group(1).splitlines() if (m := MEMBER.match(line))]
+    return [m.group(1) for line in _declarations(match.group(1)) if (m := MEMBER.match(line))]
 
 
 def enumerators(text, name):

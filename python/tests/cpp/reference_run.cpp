@@ -2,12 +2,16 @@
 // hexadecimal float (exact), what the Python module must reproduce bit for bit, and times the C++
 // run of a scenario for the Python/C++ time ratio.
 //
-//   reference_run metrics CONTROLLER MODEL DEGREES   the CLI's run (examples/common/
+//   reference_run metrics CONTROLLER MODEL DEGREES [LAYOUT [OUTPUT]]
+//                                                    the CLI's run (examples/common/
 //                                                    scenario_runner.hpp): status and metrics
 //   reference_run step                                one step of each controller on fixed inputs
 //   reference_run time CONTROLLER MODEL REPEATS       seconds per run (min and median of REPEATS)
 //
-// CONTROLLER: st-backstepping | saa-pd | geometric | st-so3; MODEL: paper | rigid-body.
+// CONTROLLER: st-backstepping | saa-pd | geometric | st-so3; MODEL: paper | rigid-body;
+// LAYOUT: plus (default) | x (--layout); OUTPUT: rotor-speeds (default) | wrench | rates |
+// attitude | normalised-motors (--output; the rate loop's gain and the thrust curve the CLI's
+// defaults).
 #include "common/scenario_runner.hpp"
 
 #include <algorithm>
@@ -55,6 +59,32 @@ bool parse_run(const char* controller, const char* model, quadctl_examples::RunO
   } else if (m == "rigid-body") {
     opt.model = ModelKind::kRigidBody;
     opt.torque_mapping = quadctl::TorqueMapping::kRigidBody;  // the CLI's default for the model
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool parse_frame(const char* layout, const char* output, quadctl_examples::RunOptions& opt) {
+  const std::string l = layout;
+  const std::string o = output;
+  if (l == "plus") {
+    opt.layout = quadctl::QuadrotorFrame::kPlus;
+  } else if (l == "x") {
+    opt.layout = quadctl::QuadrotorFrame::kX;
+  } else {
+    return false;
+  }
+  if (o == "rotor-speeds") {
+    opt.output = quadctl::OutputMode::kRotorSpeeds;
+  } else if (o == "wrench") {
+    opt.output = quadctl::OutputMode::kWrench;
+  } else if (o == "rates") {
+    opt.output = quadctl::OutputMode::kBodyRates;
+  } else if (o == "attitude") {
+    opt.output = quadctl::OutputMode::kAttitude;
+  } else if (o == "normalised-motors") {
+    opt.output = quadctl::OutputMode::kNormalisedMotors;
   } else {
     return false;
   }
@@ -119,8 +149,8 @@ std::string step_json(const Config& config) {
 
 int usage() {
   std::fputs(
-      "usage: reference_run metrics CONTROLLER MODEL DEGREES | step | time CONTROLLER MODEL "
-      "REPEATS\n",
+      "usage: reference_run metrics CONTROLLER MODEL DEGREES [LAYOUT [OUTPUT]] | step | time "
+      "CONTROLLER MODEL REPEATS\n",
       stderr);
   return 2;
 }
@@ -142,9 +172,11 @@ int main(int argc, char** argv) {
                     .c_str());
     return 0;
   }
-  if ((cmd == "metrics" || cmd == "time") && argc == 5) {
+  if ((cmd == "metrics" && argc >= 5 && argc <= 7) || (cmd == "time" && argc == 5)) {
     quadctl_examples::RunOptions opt;
     if (!parse_run(argv[2], argv[3], opt)) return usage();
+    if (!parse_frame(argc > 5 ? argv[5] : "plus", argc > 6 ? argv[6] : "rotor-speeds", opt))
+      return usage();
     quadctl_examples::Scenario sc;
     if (cmd == "metrics") {
       sc.degrees = std::strtod(argv[4], nullptr);
