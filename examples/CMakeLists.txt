@@ -3,8 +3,10 @@ add_executable(circle_tracking circle_tracking.cpp)
 target_link_libraries(circle_tracking PRIVATE quadctl::quadctl quadctl_warnings)
 target_include_directories(circle_tracking PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 
+# The demo; its Monte Carlo campaign (common/monte_carlo_demo.hpp) needs nlohmann_json and threads.
 add_executable(paper_comparison paper_comparison.cpp)
-target_link_libraries(paper_comparison PRIVATE quadctl::quadctl quadctl_warnings)
+target_link_libraries(paper_comparison PRIVATE quadctl::quadctl quadctl_warnings
+                                               nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(paper_comparison PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Monte Carlo campaigns (docs/monte-carlo.md): CLI11 and nlohmann_json (cmake/QuadctlDependencies.cmake).
@@ -48,8 +50,8 @@ add_dependencies(update_docs_figures demo)
 
 # `cmake --build <build> --target update_readme_figures`: runs the demo and the Cortex-M4F check
 # (when arm-none-eabi-g++ is there), then rewrites the README's blocks demo-table, demo-claims,
-# demo-studies and embedded-sizes from their fresh fragments. The bench build adds the
-# benchmark blocks to the same target (tests/benchmarks).
+# demo-studies, demo-robustness, demo-campaign and embedded-sizes from their fresh fragments.
+# The bench build adds the benchmark blocks to the same target (tests/benchmarks).
 find_program(QUADCTL_ARM_CXX arm-none-eabi-g++ DOC "arm-none-eabi-g++ for the Cortex-M4F check")
 if(QUADCTL_ARM_CXX)
   set(quadctl_arm_cxx "${QUADCTL_ARM_CXX}")
@@ -60,7 +62,7 @@ set(QUADCTL_EMBEDDED_TEXT_BUDGET 16384 CACHE STRING
     "Largest controller code size [bytes] the Cortex-M4F check accepts")
 set(quadctl_embedded_dir "${PROJECT_BINARY_DIR}/embedded/cortex_m4")
 set(quadctl_demo_fragments
-    "${QUADCTL_DEMO_DIR}/readme-demo-table.md|${QUADCTL_DEMO_DIR}/readme-demo-claims.md|${QUADCTL_DEMO_DIR}/readme-demo-studies.md|${QUADCTL_DEMO_DIR}/readme-demo-robustness.md"
+    "${QUADCTL_DEMO_DIR}/readme-demo-table.md|${QUADCTL_DEMO_DIR}/readme-demo-claims.md|${QUADCTL_DEMO_DIR}/readme-demo-studies.md|${QUADCTL_DEMO_DIR}/readme-demo-robustness.md|${QUADCTL_DEMO_DIR}/readme-demo-campaign.md"
 )
 add_custom_target(
   update_readme_figures_demo

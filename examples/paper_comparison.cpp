@@ -5,30 +5,47 @@
 //   report.md                     the configuration, the tables, the paper's claims checked
 //   plots.gp                      the gnuplot script for the figures (run by the demo target)
 //   readme-<block>.md             the README's figure blocks (demo-table, demo-claims,
-//                                 demo-studies), each ending with the STAMP line
-// and prints report.md to stdout.
+//                                 demo-studies, demo-robustness, demo-campaign), each ending
+//                                 with the STAMP line
+//   campaign/                     the Monte Carlo campaign (common/monte_carlo_demo.hpp):
+//                                 campaign.json (a monte_carlo --config file), summary.json and
+//                                 summary.md (as monte_carlo --summary, --markdown write them),
+//                                 monte_carlo.gp and its data (as --plots), and the rotor-lag
+//                                 sweep's divergence_rotor_lag.dat; plots.gp draws the figures
+//                                 campaign_steady_rms_cdf.png, campaign_divergence_vs_rotor_lag.png
+// and prints report.md to stdout. The campaign runs on every core; its results do not depend
+// on how many there are.
 //
 // usage: paper_comparison OUTPUT_DIR [STAMP]
 //
 // Exit status (as circle_tracking's): 0 success; 2 bad usage or an output that cannot be
 // written; 3 a run left its valid domain; 4 a controller reported an error flag; 5 the runs'
-// configuration no longer matches examples/common/scenario_runner.hpp's.
+// configuration no longer matches examples/common/scenario_runner.hpp's; 1 the Monte Carlo
+// campaign failed (an internal error; its diverged runs are results, not failures).
 //
 // Every verdict the report states is computed from the runs' metrics against the named
 // thresholds below, and every configured value it prints is read from the configuration
 // objects that the runs were given.
 
 #include "common/atomic_file.hpp"
+#include "common/monte_carlo_demo.hpp"
+#include "common/monte_carlo_summary.hpp"
 #include "common/robustness_study.hpp"
 #include "common/scenario_runner.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <sys/stat.h>
 
 namespace {
 
@@ -447,7 +464,8 @@ const std::vector<CombinedFigureRun> kCombinedFlightFigure = {
     {"saa-pd+flight", "SAA PD, flight preset", ControllerKind::kSmallAnglePd, true, false},
     {"saa-pd+integral", "SAA PD, integral action", ControllerKind::kSmallAnglePd, false, true}};
 
-std::string plots_script() {
+/// The gnuplot script of every figure; `campaign` draws the Monte Carlo campaign's.
+std::string plots_script(const std::string& campaign) {
   std::string g;
   g += "# gnuplot script written by paper_comparison; run from the output folder.\n";
   g += "set terminal pngcairo size 900,640 enhanced font 'DejaVu Sans,11'\n";
@@ -509,6 +527,8 @@ std::string plots_script() {
   }
   g += plot + "\n";
   g += "unset logscale y\nset yrange [*:*]\nset format y '%g'\nset key top left box opaque\n";
+  // The Monte Carlo campaign (its data in campaign/).
+  g += campaign;
   return g;
 }
 
@@ -659,6 +679,36 @@ int main(int argc, char** argv) {
       "an error, or the steady-state RMS error exceeds " +
       num(quadctl_examples::kDivergedSteadyRmsM) + " m):\n\n" + quadctl_examples::margins_table();
 
+  // The Monte Carlo campaign (S8): every controller with its integral action off and on, on the
+  // same seeded samples, and the rotor-lag sweep on those samples (common/monte_carlo_demo.hpp).
+  namespace mc = quadctl_examples::monte_carlo;
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  mc::DemoCampaignResult campaign;
+  try {
+    campaign = mc::run_demo_campaign(mc::DemoCampaignSize{}, threads);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "paper_comparison: the Monte Carlo campaign failed: %s\n", e.what());
+    return 1;
+  }
+  const std::string campaign_dir = dir + "/campaign";
+  if (::mkdir(campaign_dir.c_str(), 0777) != 0 && errno != EEXIST) {
+    std::fprintf(stderr, "paper_comparison: cannot create '%s'\n", campaign_dir.c_str());
+    return 2;
+  }
+  std::vector<mc::PlotFile> campaign_files = campaign.plots;
+  campaign_files.push_back({"campaign.json", mc::to_json(campaign.campaign).dump(2) + "\n"});
+  campaign_files.push_back({"summary.json", mc::summary_text(campaign.summary)});
+  campaign_files.push_back({"summary.md", mc::markdown_caption(campaign.summary) + "\n\n" +
+                                              mc::markdown_table(campaign.summary)});
+  campaign_files.push_back(mc::demo_sweep_file(campaign));
+  for (const mc::PlotFile& f : campaign_files) {
+    if (!write_file(campaign_dir + "/" + f.name, f.content)) {
+      std::fprintf(stderr, "paper_comparison: cannot write into '%s'\n", campaign_dir.c_str());
+      return 2;
+    }
+  }
+  const std::string campaign_block = mc::demo_campaign_block(campaign);
+
   // report.md
   std::string md = "# quadctl: the paper's comparison, reproduced\n\n";
   md +=
@@ -711,6 +761,11 @@ int main(int argc, char** argv) {
       "law; `flatness` takes the reference angles' derivatives from the reference alone.\n";
   md += "\n## Robustness: a plant that is not the model (circle2160)\n\n" + robustness;
   md += "\n![combined case](robustness_combined_error.png)\n";
+  md +=
+      "\n### Monte Carlo campaign (circle2160, rigid body; data in campaign/)\n\n" + campaign_block;
+  md +=
+      "\n![CDF of the steady-state RMS error](campaign_steady_rms_cdf.png)\n"
+      "![divergence against the rotor lag](campaign_divergence_vs_rotor_lag.png)\n";
   md += "\n## Figures\n\n";
   for (const char* sc : {"circle720", "circle2160"}) {
     for (const char* c : {"st-backstepping", "saa-pd"}) {
@@ -724,11 +779,13 @@ int main(int argc, char** argv) {
   // The README's figure blocks: the text between its quadctl:begin/end markers.
   const std::string tail = "\n" + stamp + "\n";
   if (!write_file(dir + "/summary.json", json) || !write_file(dir + "/report.md", md) ||
-      !write_file(dir + "/plots.gp", plots_script()) ||
+      !write_file(dir + "/plots.gp",
+                  plots_script(mc::demo_campaign_gnuplot(campaign, "campaign", "campaign_"))) ||
       !write_file(dir + "/readme-demo-table.md", table + tail) ||
       !write_file(dir + "/readme-demo-claims.md", checked + tail) ||
       !write_file(dir + "/readme-demo-studies.md", studies + tail) ||
-      !write_file(dir + "/readme-demo-robustness.md", robustness + tail)) {
+      !write_file(dir + "/readme-demo-robustness.md", robustness + tail) ||
+      !write_file(dir + "/readme-demo-campaign.md", campaign_block + tail)) {
     std::fprintf(stderr, "paper_comparison: cannot write into '%s'\n", dir.c_str());
     return 2;
   }

@@ -61,11 +61,18 @@ struct ControllerVariant {
   bool in_default;               ///< flown when --controllers is not given
 };
 
+namespace detail {
+/// The variants "+integral": EstimationConfig::force = kIntegral (k_I = 2/s³) on top of the
+/// campaign's settings.
+inline void integral_on(quadctl::ControllerConfig<double>& c) {
+  c.estimation.force = quadctl::ForceEstimation::kIntegral;
+}
+}  // namespace detail
+
 /// Every controller `--controllers` accepts, in output order (records of a run are sorted by
 /// this order whatever order the list gives). A variant is one line here, e.g.
-///   {"st-backstepping+integral", ControllerKind::kStateTransformation,
-///    [](quadctl::ControllerConfig<double>& c) { /* switch the integral action on */ },
-///    nullptr, false},
+///   {"saa-pd+integral", ControllerKind::kSmallAnglePd, detail::integral_on, nullptr, false},
+/// (the last argument: not in the default list). Append new variants: the order is the records'.
 inline const std::vector<ControllerVariant>& controller_variants() {
   static const std::vector<ControllerVariant> variants = {
       {"st-backstepping", ControllerKind::kStateTransformation},
@@ -82,11 +89,13 @@ inline const std::vector<ControllerVariant>& controller_variants() {
          c.control_period = dt;
        },
        nullptr, false},
-      {"saa-pd+integral", ControllerKind::kSmallAnglePd,
-       [](quadctl::ControllerConfig<double>& c) {
-         c.estimation.force = quadctl::ForceEstimation::kIntegral;
-       },
+      {"saa-pd+integral", ControllerKind::kSmallAnglePd, detail::integral_on, nullptr, false},
+      // Integral action (k_I = 2/s³) in the state transformation's altitude and position loops,
+      // with the Euler and with the SO(3) attitude law (the demo's campaign flies them).
+      {"st-backstepping+integral", ControllerKind::kStateTransformation, detail::integral_on,
        nullptr, false},
+      {"st-so3+integral", ControllerKind::kStateTransformationSo3, detail::integral_on, nullptr,
+       false},
   };
   return variants;
 }

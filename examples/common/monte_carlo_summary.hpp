@@ -377,11 +377,11 @@ class CampaignReader {
   bool whole_ = false;
 };
 
-/// Flies campaign `c` in this process (every run, on `threads` threads) and returns its summary:
-/// the object `monte_carlo` writes to --summary for the same campaign (its records go through
-/// the same CampaignReader, and are not kept). For the demo: markdown_table(campaign_summary(c,
-/// 2)).
-inline nlohmann::ordered_json campaign_summary(const Campaign& c, unsigned threads) {
+/// Flies campaign `c` in this process (every run, on `threads` threads) and returns the reader
+/// of its records, finished: the records go through the same CampaignReader as `monte_carlo`'s
+/// JSONL (and are not kept as text), so summary() and plot_files() of it are the bytes
+/// `monte_carlo --summary` and `--plots` write for the same campaign, whatever `threads` is.
+inline CampaignReader fly_campaign(const Campaign& c, unsigned threads) {
   CampaignReader reader;
   const Selection all;
   reader.begin_file("campaign", header_json(c, all).dump());
@@ -393,7 +393,13 @@ inline nlohmann::ordered_json campaign_summary(const Campaign& c, unsigned threa
       },
       [](std::uint64_t, std::uint64_t) {});
   reader.finish(false);
-  return reader.summary();
+  return reader;
+}
+
+/// Flies campaign `c` in this process and returns its summary: the object `monte_carlo` writes
+/// to --summary for the same campaign. For a table: markdown_table(campaign_summary(c, 2)).
+inline nlohmann::ordered_json campaign_summary(const Campaign& c, unsigned threads) {
+  return fly_campaign(c, threads).summary();
 }
 
 /// The summary text as written to --summary (2-space indented JSON and a newline).

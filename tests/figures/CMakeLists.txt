@@ -1,9 +1,11 @@
 # Figures from artefacts: the README's measured numbers must be what the code produces now.
 #
 # figures.demo_blocks       runs paper_comparison into this build folder and compares its
-#                           fragments with the README's blocks demo-table, demo-claims and
-#                           demo-studies, exactly (the stamp line, which names the commit and
-#                           the toolchain, is ignored).
+#                           fragments with the README's blocks demo-table, demo-claims,
+#                           demo-studies, demo-robustness and demo-campaign (the Monte Carlo
+#                           campaign's tables), exactly (the stamp line, which names the commit
+#                           and the toolchain, is ignored); it also checks that the campaign's
+#                           data files and figure commands were written.
 # figures.embedded_sizes    (tests/embedded) the same for the Cortex-M4F sizes, after the
 #                           embedded check of this build (fixture quadctl_cortex_m4).
 # Timings are never checked here; the bench workflow checks them (tests/benchmarks).

@@ -1,5 +1,6 @@
 # The monte_carlo example (docs/monte-carlo.md): shards against the unsharded run, threads,
-# rerunning one run, bad usage, merge's checks, the percentiles, and the campaign through GNU
+# rerunning one run, bad usage, merge's checks, the percentiles, the demo's campaign on fewer runs
+# (DemoCampaign.*: threads, CDF data, block, config file, figures), and the campaign through GNU
 # parallel and through a one-node Slurm started by the test. ctest -L monte_carlo.
 if(NOT TARGET monte_carlo)
   message(STATUS "quadctl: examples are off; monte_carlo tests skipped")

@@ -1,7 +1,9 @@
 // The monte_carlo binary (docs/monte-carlo.md) run as a user runs it, and its sampler and
 // summary as functions: shards against the unsharded run, threads, rerunning one run, bad
-// usage, merge's checks, the percentiles against a hand computation, config files, figures.
+// usage, merge's checks, the percentiles against a hand computation, config files, figures;
+// and the demo's campaign (common/monte_carlo_demo.hpp) on fewer runs.
 #include "common/monte_carlo_campaign.hpp"
+#include "common/monte_carlo_demo.hpp"
 #include "common/monte_carlo_sampling.hpp"
 #include "common/monte_carlo_summary.hpp"
 
@@ -710,6 +712,199 @@ TEST_F(MonteCarlo, ProgressOnlyOnATerminal) {
   const std::string tty = read_file(path("tty.txt"));
   EXPECT_NE(tty.find("4/4 runs"), std::string::npos) << tty;
   EXPECT_NE(tty.find("runs/s"), std::string::npos) << tty;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The demo's campaign (paper_comparison, README block demo-campaign), on fewer runs: the same
+// functions the demo calls. figures.demo_blocks compares the full-size block with the README.
+// ---------------------------------------------------------------------------------------------
+
+/// The demo's campaign with 24 runs and 4 per sweep point (616 flights), flown once.
+const mc::DemoCampaignResult& small_demo() {
+  static const mc::DemoCampaignResult r = mc::run_demo_campaign(mc::DemoCampaignSize{24, 4}, 2);
+  return r;
+}
+
+const mc::PlotFile& plot_file(const mc::DemoCampaignResult& r, const std::string& name) {
+  for (const mc::PlotFile& f : r.plots) {
+    if (f.name == name) return f;
+  }
+  ADD_FAILURE() << "no plot file " << name;
+  static const mc::PlotFile none;
+  return none;
+}
+
+TEST(DemoCampaign, ResultsDoNotDependOnTheThreadCount) {
+  const mc::DemoCampaignResult& two = small_demo();
+  const mc::DemoCampaignResult one = mc::run_demo_campaign(mc::DemoCampaignSize{24, 4}, 1);
+  EXPECT_EQ(mc::summary_text(one.summary), mc::summary_text(two.summary));
+  EXPECT_EQ(mc::demo_campaign_block(one), mc::demo_campaign_block(two));
+  EXPECT_EQ(mc::demo_sweep_file(one).content, mc::demo_sweep_file(two).content);
+  ASSERT_EQ(one.plots.size(), two.plots.size());
+  for (std::size_t i = 0; i < one.plots.size(); ++i) {
+    EXPECT_EQ(one.plots[i].name, two.plots[i].name);
+    EXPECT_EQ(one.plots[i].content, two.plots[i].content) << one.plots[i].name;
+  }
+}
+
+TEST(DemoCampaign, EveryControllerWithTheIntegralOffAndOnOnTheSameSamples) {
+  const mc::Campaign c = mc::demo_campaign(10);
+  std::vector<std::string> flown;
+  for (const std::size_t i : c.controllers) flown.push_back(mc::controller_variants()[i].name);
+  for (const char* name : {"st-backstepping", "st-backstepping+integral", "saa-pd",
+                           "saa-pd+integral", "geometric", "st-so3", "st-so3+integral"}) {
+    EXPECT_NE(std::find(flown.begin(), flown.end(), name), flown.end()) << name;
+  }
+  EXPECT_EQ(flown.size(), mc::demo_controllers().size());
+  // The "+integral" variants switch the integral action on (and validate); the others of the
+  // demo leave it off.
+  for (const mc::DemoController& d : mc::demo_controllers()) {
+    const mc::ControllerVariant* v = nullptr;
+    for (const mc::ControllerVariant& x : mc::controller_variants()) {
+      if (std::string(x.name) == d.name) v = &x;
+    }
+    ASSERT_NE(v, nullptr) << d.name;
+    quadctl::ControllerConfig<double> edited;
+    if (v->edit_cascade != nullptr) v->edit_cascade(edited);
+    EXPECT_EQ(edited.estimation.force == quadctl::ForceEstimation::kIntegral, d.integral) << d.name;
+    EXPECT_TRUE(quadctl::validate(edited).ok) << d.name;
+  }
+  // A sweep point's run i is the campaign's run i but for the rotor lag.
+  for (int p : {0, 7, mc::kDemoSweepSteps}) {
+    const mc::Campaign sweep = mc::demo_sweep_campaign(10, p);
+    for (std::uint64_t run = 0; run < 10; ++run) {
+      const mc::Sample a = mc::draw_sample(c.distributions, c.seed, run);
+      const mc::Sample b = mc::draw_sample(sweep.distributions, sweep.seed, run);
+      EXPECT_EQ(a.noise_seed, b.noise_seed);
+      for (std::size_t k = 0; k < mc::kParameterCount; ++k) {
+        if (k == static_cast<std::size_t>(mc::Parameter::kRotorLag)) {
+          EXPECT_EQ(b.values[k][0], mc::kDemoSweepStep * p);
+        } else {
+          EXPECT_EQ(a.values[k], b.values[k]) << mc::parameters()[k].key;
+        }
+      }
+    }
+  }
+}
+
+TEST(DemoCampaign, CdfDataAreMonotoneAndAgreeWithTheTablesPercentiles) {
+  const mc::DemoCampaignResult& r = small_demo();
+  for (const mc::DemoController& d : mc::demo_controllers()) {
+    const mc::PlotFile& f = plot_file(r, "cdf_" + mc::detail::file_part(d.name) + ".dat");
+    const std::vector<std::string> lines = split_lines(f.content);
+    ASSERT_FALSE(lines.empty()) << d.name;
+    EXPECT_EQ(lines[0].rfind("# steady_rms_error_m fraction_of_runs", 0), 0u) << lines[0];
+    const nlohmann::ordered_json* entry = nullptr;
+    for (const auto& e : r.summary.at("controllers")) {
+      if (e.at("controller") == d.name) entry = &e;
+    }
+    ASSERT_NE(entry, nullptr) << d.name;
+    const std::uint64_t n = entry->at("runs").get<std::uint64_t>();
+    const std::uint64_t left = entry->at("left_domain").get<std::uint64_t>();
+    ASSERT_EQ(n, 24u);
+    // One point per run that did not leave the domain, ascending in both coordinates.
+    EXPECT_EQ(lines.size() - 1, n - left) << d.name;
+    std::vector<double> x;
+    double last_x = 0.0;
+    double last_y = 0.0;
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      double xi = 0.0;
+      double yi = 0.0;
+      ASSERT_EQ(std::sscanf(lines[i].c_str(), "%lf %lf", &xi, &yi), 2) << lines[i];
+      EXPECT_TRUE(std::isfinite(xi) && xi > 0.0) << d.name << ": " << lines[i];
+      EXPECT_GE(xi, last_x) << d.name << ": line " << i;
+      EXPECT_GT(yi, last_y) << d.name << ": line " << i;
+      EXPECT_NEAR(yi, static_cast<double>(i) / static_cast<double>(n), 1e-8) << d.name;
+      EXPECT_LE(yi, 1.0);
+      last_x = xi;
+      last_y = yi;
+      x.push_back(xi);
+    }
+    // The table's nearest-rank percentiles are points of the curve (null: past its end).
+    for (const auto& [key, percent] :
+         std::vector<std::pair<const char*, unsigned>>{{"p50", 50}, {"p90", 90}, {"max", 100}}) {
+      const std::size_t rank = (percent * n + 99) / 100;
+      const nlohmann::ordered_json& v = entry->at("steady_rms_error_m").at(key);
+      if (rank <= x.size()) {
+        ASSERT_TRUE(v.is_number()) << d.name << " " << key;
+        EXPECT_NEAR(v.get<double>(), x[rank - 1], 1e-8 * x[rank - 1]) << d.name << " " << key;
+      } else {
+        EXPECT_TRUE(v.is_null()) << d.name << " " << key;
+      }
+    }
+  }
+}
+
+TEST(DemoCampaign, BlockHoldsThePercentileTableAndTheSweep) {
+  const mc::DemoCampaignResult& r = small_demo();
+  const std::string block = mc::demo_campaign_block(r);
+  EXPECT_EQ(block.rfind(mc::markdown_caption(r.summary), 0), 0u) << block;
+  // The percentile table: markdown_table()'s rows, in demo_controllers() order.
+  const std::string table = mc::markdown_table(r.summary);
+  std::size_t at = block.find("| controller | runs | diverged |");
+  ASSERT_NE(at, std::string::npos) << block;
+  for (const mc::DemoController& d : mc::demo_controllers()) {
+    const std::string head = std::string("\n| ") + d.name + " | 24 |";
+    const std::size_t row = table.find(head);
+    ASSERT_NE(row, std::string::npos) << d.name;
+    const std::string line = table.substr(row + 1, table.find('\n', row + 1) - row);
+    const std::size_t found = block.find(line, at);
+    EXPECT_NE(found, std::string::npos) << d.name << " after offset " << at << ":\n" << block;
+    if (found != std::string::npos) at = found;
+  }
+  // The sweep: one row per rotor lag, the diverged counts of each point's summary; its data file
+  // holds the same counts as fractions.
+  const std::vector<std::string> dat = split_lines(mc::demo_sweep_file(r).content);
+  ASSERT_EQ(r.sweep.size(), static_cast<std::size_t>(mc::kDemoSweepSteps + 1));
+  ASSERT_EQ(dat.size(), r.sweep.size() + 1);
+  for (std::size_t i = 0; i < r.sweep.size(); ++i) {
+    char lag[16];
+    std::snprintf(lag, sizeof lag, "%.0f", 10.0 * static_cast<double>(i));
+    std::string row = std::string("\n| ") + lag + " |";
+    std::string data = lag;
+    EXPECT_EQ(r.sweep[i].at("campaign").at("runs"), 4u);
+    for (const mc::DemoController& d : mc::demo_controllers()) {
+      std::uint64_t diverged = 0;
+      for (const auto& e : r.sweep[i].at("controllers")) {
+        if (e.at("controller") == d.name) diverged = e.at("diverged").get<std::uint64_t>();
+      }
+      row += " " + std::to_string(diverged) + " |";
+      data += " " + mc::detail::format9(static_cast<double>(diverged) / 4.0);
+    }
+    EXPECT_NE(block.find(row + "\n"), std::string::npos) << row << "\n" << block;
+    EXPECT_EQ(dat[i + 1], data);
+  }
+}
+
+TEST_F(MonteCarlo, DemoCampaignIsTheBinarysCampaignOfItsConfigFile) {
+  // The demo writes campaign/campaign.json; monte_carlo --config on it flies the same campaign.
+  const mc::Campaign c = mc::demo_campaign(6);
+  write_file(path("campaign.json"), mc::to_json(c).dump(2) + "\n");
+  const RunResult r = run("--config campaign.json --jsonl c.jsonl --summary c.json --plots figs");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const mc::CampaignReader reader = mc::fly_campaign(c, 2);
+  EXPECT_EQ(mc::summary_text(reader.summary()), read_file(path("c.json")));
+  for (const mc::PlotFile& f : mc::plot_files(reader)) {
+    EXPECT_EQ(f.content, read_file(path("figs/" + f.name))) << f.name;
+  }
+}
+
+TEST_F(MonteCarlo, DemoCampaignFiguresRunInGnuplot) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "gnuplot not installed (Debian: gnuplot-nox): the script was not run";
+  }
+  const mc::DemoCampaignResult& r = small_demo();
+  ASSERT_EQ(::mkdir(path("campaign").c_str(), 0777), 0);
+  std::vector<mc::PlotFile> files = r.plots;
+  files.push_back(mc::demo_sweep_file(r));
+  for (const mc::PlotFile& f : files) write_file(path("campaign/" + f.name), f.content);
+  write_file(path("plots.gp"), "set terminal pngcairo size 900,640\n" +
+                                   mc::demo_campaign_gnuplot(r, "campaign", "campaign_"));
+  const std::string cmd = "cd '" + dir_ + "' && gnuplot plots.gp 2>gnuplot.err";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(path("gnuplot.err"));
+  EXPECT_EQ(read_file(path("gnuplot.err")), "");
+  EXPECT_TRUE(exists(path("campaign_steady_rms_cdf.png")));
+  EXPECT_TRUE(exists(path("campaign_divergence_vs_rotor_lag.png")));
 }
 
 }  // namespace
