@@ -30,6 +30,27 @@ quadctl_figures_toolchain(quadctl_bench_toolchain)
 # readme-bench-long-run.md and readme-bench-targets.md written from them into <build>; and the
 # check of the fresh times against tests/benchmarks/RESULTS.md (ratio bands, with a verdict).
 set(QUADCTL_BENCHMARK_JSON "${CMAKE_BINARY_DIR}/benchmarks.json")
+# Instructions per controller step: bench_quadctl --count-instructions under callgrind (valgrind,
+# Debian package valgrind); the fragment readme-bench-instructions.md. Without valgrind the step
+# says so and the block is left as it is.
+find_program(QUADCTL_VALGRIND valgrind)
+set(quadctl_callgrind_dumps "${CMAKE_BINARY_DIR}/callgrind/steps.out")
+if(QUADCTL_VALGRIND)
+  set(quadctl_count_instructions
+      COMMAND ${CMAKE_COMMAND} -E rm -rf "${CMAKE_BINARY_DIR}/callgrind"
+      COMMAND ${CMAKE_COMMAND} -E make_directory "${CMAKE_BINARY_DIR}/callgrind"
+      COMMAND ${QUADCTL_VALGRIND} --quiet --tool=callgrind --collect-atstart=no
+              "--callgrind-out-file=${quadctl_callgrind_dumps}" $<TARGET_FILE:bench_quadctl>
+              --count-instructions
+      COMMAND ${CMAKE_COMMAND} -DDUMPS=${quadctl_callgrind_dumps} -DSTEPS=2000
+              -DOUT_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+              "-DTOOLCHAIN=${quadctl_bench_toolchain}" -P
+              ${CMAKE_CURRENT_SOURCE_DIR}/instruction_counts.cmake)
+else()
+  set(quadctl_count_instructions
+      COMMAND ${CMAKE_COMMAND} -E echo
+              "run_benchmarks: valgrind not found (Debian: valgrind); instruction counts skipped")
+endif()
 set(quadctl_long_runs "${CMAKE_BINARY_DIR}/long_run_20_180.txt|${CMAKE_BINARY_DIR}/long_run_3600_5.txt")
 add_custom_target(
   run_benchmarks
@@ -37,6 +58,7 @@ add_custom_target(
           --benchmark_format=console --benchmark_out_format=json
           "--benchmark_out=${QUADCTL_BENCHMARK_JSON}"
   COMMAND ${CMAKE_COMMAND} -E echo "Google Benchmark JSON: ${QUADCTL_BENCHMARK_JSON}"
+  ${quadctl_count_instructions}
   COMMAND ${CMAKE_COMMAND} -DLONG_RUN=$<TARGET_FILE:long_run> -DDURATION=20 -DREPEATS=180
           -DOUT=${CMAKE_BINARY_DIR}/long_run_20_180.txt -P
           ${CMAKE_CURRENT_SOURCE_DIR}/run_long_run.cmake
@@ -67,6 +89,7 @@ add_custom_target(
     ${CMAKE_COMMAND}
     "-DDOCUMENTS=${PROJECT_SOURCE_DIR}/README.md|${CMAKE_CURRENT_SOURCE_DIR}/RESULTS.md"
     -DFRAGMENTS=${quadctl_bench_fragments}
+    -DOPTIONAL_FRAGMENTS=${CMAKE_BINARY_DIR}/readme-bench-instructions.md
     "-DHINT=Run `cmake --workflow --preset bench` first." -P
     ${PROJECT_SOURCE_DIR}/cmake/figures/update_blocks.cmake
   USES_TERMINAL VERBATIM

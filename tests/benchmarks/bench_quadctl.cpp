@@ -8,13 +8,22 @@
 // - the rotor map both ways, on the recorded rotor speeds and requested inputs;
 // - a whole circle2160 run (2000 control periods, 1 RK4 sub-step, streaming metrics);
 // - a batch of 1,000 circle2160 runs spread over N std::threads (wall-clock time).
+//
+// `bench_quadctl --count-instructions` (run under valgrind's callgrind, which run_benchmarks
+// does) instead steps every controller over its recorded data with callgrind collecting only
+// around those loops, and dumps one profile per controller: the instructions per step, a figure
+// that does not depend on the machine's load (bench_fragments.cmake turns it into a table).
 #include <benchmark/benchmark.h>
+#include <valgrind/callgrind.h>
 
 #include <quadctl/quadctl.hpp>
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -22,17 +31,35 @@ namespace {
 using quadctl::AscendingCircle;
 using quadctl::ControlOutput;
 using quadctl::EulerState;
-using quadctl::GeometricController;
 using quadctl::PaperModel;
 using quadctl::PlantInput;
 using quadctl::QuadrotorParameters;
 using quadctl::RigidBodyModel;
 using quadctl::RigidBodyState;
 using quadctl::SimulationConfig;
-using quadctl::SmallAnglePdController;
-using quadctl::StateTransformationController;
-using quadctl::StateTransformationSo3Controller;
 using quadctl::TrajectorySample;
+
+// The controllers as templates of the scalar alone (the library's have a mixer parameter with a
+// default, which a `template <class> class` parameter does not take on every compiler). The
+// names are the library's, so that the benchmark names stay those of the tables.
+template <class S>
+using StateTransformationController = quadctl::StateTransformationController<S>;
+template <class S>
+using SmallAnglePdController = quadctl::SmallAnglePdController<S>;
+template <class S>
+using StateTransformationSo3Controller = quadctl::StateTransformationSo3Controller<S>;
+template <class S>
+using GeometricController = quadctl::GeometricController<S>;
+/// The state transformation on an X frame (LayoutRotorMixer: the general allocator).
+template <class S>
+class StateTransformationXController
+    : public quadctl::StateTransformationController<S, quadctl::LayoutRotorMixer<S>> {
+ public:
+  using Base = quadctl::StateTransformationController<S, quadctl::LayoutRotorMixer<S>>;
+  StateTransformationXController(const QuadrotorParameters<S>& p,
+                                 const quadctl::ControllerConfig<S>& c)
+      : Base(p, c, quadctl::x_layout(p)) {}
+};
 
 /// The circle2160 scenario (paper/scenarios.hpp).
 template <class Scalar>
@@ -81,6 +108,10 @@ std::vector<Record<Scalar>> record_run() {
   };
   EulerState<Scalar> x = start_state<Scalar>();
   SimulationConfig<Scalar> config;
+  // A controller of the X frame flies an X plant.
+  if (std::is_same<typename Controller<Scalar>::MixerType,
+                   quadctl::LayoutRotorMixer<Scalar>>::value)
+    config.rotor_frame = quadctl::QuadrotorFrame::kX;
   quadctl::simulate(plant, controller, trajectory, x, config, observer);
   return records;
 }
@@ -303,6 +334,8 @@ BENCHMARK_TEMPLATE(BM_ControllerStep, double, StateTransformationSo3Controller);
 BENCHMARK_TEMPLATE(BM_ControllerStep, float, StateTransformationSo3Controller);
 BENCHMARK_TEMPLATE(BM_ControllerStep, double, GeometricController);
 BENCHMARK_TEMPLATE(BM_ControllerStep, float, GeometricController);
+BENCHMARK_TEMPLATE(BM_ControllerStep, double, StateTransformationXController);
+BENCHMARK_TEMPLATE(BM_ControllerStep, float, StateTransformationXController);
 BENCHMARK_TEMPLATE(BM_RotorSpeedsToInput, double);
 BENCHMARK_TEMPLATE(BM_RotorSpeedsToInput, float);
 BENCHMARK_TEMPLATE(BM_InputToRotorSpeeds, double);
@@ -326,4 +359,67 @@ BENCHMARK(BM_Circle2160Batch1000)
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+namespace {
+
+/// `steps` steps of Controller over its records with callgrind collecting, then one dump named
+/// `name` (see the file comment).
+template <class Scalar, template <class> class Controller>
+void count_instructions(const char* name, int steps) {
+  const auto& rec = records<Scalar, Controller>();
+  Controller<Scalar> controller(QuadrotorParameters<Scalar>{},
+                                typename Controller<Scalar>::Config{});
+  ControlOutput<Scalar> out;
+  std::size_t i = 0;
+  // One step outside the count: first-call effects (lazy binding) are not the step's.
+  controller.step(rec[0].state, rec[0].reference, out);
+  CALLGRIND_ZERO_STATS;
+  CALLGRIND_TOGGLE_COLLECT;
+  for (int k = 0; k < steps; ++k) {
+    quadctl::Status s = controller.step(rec[i].state, rec[i].reference, out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+    i = next(i, rec.size());
+  }
+  CALLGRIND_TOGGLE_COLLECT;
+  CALLGRIND_DUMP_STATS_AT(name);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 2 && std::strcmp(argv[1], "--count-instructions") == 0) {
+    if (RUNNING_ON_VALGRIND == 0) {
+      std::fputs(
+          "bench_quadctl --count-instructions: run it under valgrind --tool=callgrind "
+          "--collect-atstart=no\n",
+          stderr);
+      return 2;
+    }
+    constexpr int kSteps = 2000;
+    count_instructions<double, StateTransformationController>(
+        "BM_ControllerStep<double, StateTransformationController>", kSteps);
+    count_instructions<float, StateTransformationController>(
+        "BM_ControllerStep<float, StateTransformationController>", kSteps);
+    count_instructions<double, StateTransformationXController>(
+        "BM_ControllerStep<double, StateTransformationXController>", kSteps);
+    count_instructions<float, StateTransformationXController>(
+        "BM_ControllerStep<float, StateTransformationXController>", kSteps);
+    count_instructions<double, SmallAnglePdController>(
+        "BM_ControllerStep<double, SmallAnglePdController>", kSteps);
+    count_instructions<float, SmallAnglePdController>(
+        "BM_ControllerStep<float, SmallAnglePdController>", kSteps);
+    count_instructions<double, StateTransformationSo3Controller>(
+        "BM_ControllerStep<double, StateTransformationSo3Controller>", kSteps);
+    count_instructions<double, GeometricController>(
+        "BM_ControllerStep<double, GeometricController>", kSteps);
+    count_instructions<float, GeometricController>("BM_ControllerStep<float, GeometricController>",
+                                                   kSteps);
+    std::printf("steps per count: %d\n", kSteps);
+    return 0;
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
