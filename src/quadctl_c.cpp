@@ -329,6 +329,13 @@ Slot* find_slot(quadctl_controller* c) noexcept {
   return const_cast<Slot*>(find_slot(static_cast<const quadctl_controller*>(c)));
 }
 
+/// The status bits that refuse a call on `slot`: INVALID_ARGUMENT without a controller,
+/// INVALID_CONFIGURATION when its quadctl_init() failed; 0 when it can run.
+std::uint32_t refusal(const Slot* slot) noexcept {
+  if (slot == nullptr) return QUADCTL_STATUS_INVALID_ARGUMENT;
+  return slot->kind == kNoController ? QUADCTL_STATUS_INVALID_CONFIGURATION : 0u;
+}
+
 /// Where the controller lives: the first multiple of kObjectAlign in slot.room (the storage
 /// never moves, so this is the same address at every call).
 template <class Byte>
@@ -784,12 +791,7 @@ std::uint32_t quadctl_step(quadctl_controller* controller, const quadctl_state* 
                            const quadctl_reference* reference, quadctl_output* output) noexcept {
   Slot* slot = find_slot(controller);
   // No controller: motors off. A NULL output cannot be written: nothing is stepped.
-  std::uint32_t refused = 0u;
-  if (slot == nullptr) {
-    refused = QUADCTL_STATUS_INVALID_ARGUMENT;
-  } else if (slot->kind == kNoController) {
-    refused = QUADCTL_STATUS_INVALID_CONFIGURATION;
-  }
+  const std::uint32_t refused = refusal(slot);
   if (output == nullptr) return refused | QUADCTL_STATUS_INVALID_ARGUMENT;
   if (refused != 0u) return write_motors_off(refused, *output);
   std::uint32_t extra = 0u;
@@ -818,12 +820,7 @@ std::uint32_t quadctl_step(quadctl_controller* controller, const quadctl_state* 
 std::uint32_t quadctl_set_measured_rotor_speed(quadctl_controller* controller,
                                                const float speed[4]) noexcept {
   Slot* slot = find_slot(controller);
-  std::uint32_t refused = 0u;
-  if (slot == nullptr) {
-    refused = QUADCTL_STATUS_INVALID_ARGUMENT;
-  } else if (slot->kind == kNoController) {
-    refused = QUADCTL_STATUS_INVALID_CONFIGURATION;
-  }
+  const std::uint32_t refused = refusal(slot);
   if (speed == nullptr) return refused | QUADCTL_STATUS_INVALID_ARGUMENT;
   if (refused != 0u) return refused;
   const Vector4<float> measured(speed[0], speed[1], speed[2], speed[3]);

@@ -151,29 +151,14 @@ class FirmwareOutputStage {
         thrust_factor_(params.thrust_factor),
         curve_(curve),
         battery_voltage_(battery_voltage),
-        mode_(mode) {}
+        mode_(mode),
+        firmware_check_(check_firmware()) {}
 
   /// The controller's validation, then the firmware's (mode, rate gain, thrust curve, battery,
-  /// mixer).
+  /// mixer; checked once, at construction).
   Validation validation() const noexcept {
     const Validation c = controller_.validation();
-    if (!c.ok) return c;
-    if (mode_ != OutputMode::kRotorSpeeds && mode_ != OutputMode::kWrench &&
-        mode_ != OutputMode::kBodyRates && mode_ != OutputMode::kAttitude &&
-        mode_ != OutputMode::kNormalisedMotors)
-      return Validation::fail("output_mode", "is not an OutputMode");
-    const bool rate_loop = mode_ == OutputMode::kBodyRates || mode_ == OutputMode::kAttitude;
-    if (rate_loop && !(is_positive_finite(rate_gain_.x()) && is_positive_finite(rate_gain_.y()) &&
-                       is_positive_finite(rate_gain_.z())))
-      return Validation::fail("rate_gain", "must be positive and finite on every axis");
-    if (mode_ == OutputMode::kNormalisedMotors) {
-      const Validation curve = validate(curve_);
-      if (!curve.ok) return curve;
-      if (curve_.reference_voltage > Scalar(0) && !is_positive_finite(battery_voltage_))
-        return Validation::fail("battery_voltage", "must be positive and finite");
-    }
-    if (mode_ != OutputMode::kRotorSpeeds) return mixer_.validation();
-    return Validation::pass();
+    return c.ok ? firmware_check_ : c;
   }
   Scalar control_period() const noexcept { return controller_.control_period(); }
   static constexpr const char* name() noexcept { return Controller::name(); }
@@ -193,7 +178,7 @@ class FirmwareOutputStage {
               Output& out) noexcept {
     controller_.step(x, ref, out);
     if (mode_ == OutputMode::kRotorSpeeds || out.status.is_error()) return out.status;
-    if (!validation().ok) {
+    if (!firmware_check_.ok) {
       out = Output{};
       out.status.set(StatusFlag::kInvalidConfiguration);
       return out.status;
@@ -223,6 +208,26 @@ class FirmwareOutputStage {
   }
 
  private:
+  // The firmware's own configuration (validation()).
+  Validation check_firmware() const noexcept {
+    if (mode_ != OutputMode::kRotorSpeeds && mode_ != OutputMode::kWrench &&
+        mode_ != OutputMode::kBodyRates && mode_ != OutputMode::kAttitude &&
+        mode_ != OutputMode::kNormalisedMotors)
+      return Validation::fail("output_mode", "is not an OutputMode");
+    const bool rate_loop = mode_ == OutputMode::kBodyRates || mode_ == OutputMode::kAttitude;
+    if (rate_loop && !(is_positive_finite(rate_gain_.x()) && is_positive_finite(rate_gain_.y()) &&
+                       is_positive_finite(rate_gain_.z())))
+      return Validation::fail("rate_gain", "must be positive and finite on every axis");
+    if (mode_ == OutputMode::kNormalisedMotors) {
+      const Validation curve = validate(curve_);
+      if (!curve.ok) return curve;
+      if (curve_.reference_voltage > Scalar(0) && !is_positive_finite(battery_voltage_))
+        return Validation::fail("battery_voltage", "must be positive and finite");
+    }
+    if (mode_ != OutputMode::kRotorSpeeds) return mixer_.validation();
+    return Validation::pass();
+  }
+
   // The attitude loop on the attitude setpoint alone (file comment).
   RateSetpoint<Scalar> attitude_loop(const EulerState<Scalar>& x,
                                      const Output& out) const noexcept {
@@ -268,6 +273,7 @@ class FirmwareOutputStage {
   ThrustCurve<Scalar> curve_;
   Scalar battery_voltage_;  ///< [V]
   OutputMode mode_;
+  Validation firmware_check_;  ///< check_firmware(), once
 };
 
 }  // namespace quadctl
